@@ -3,11 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <string>
 
 #include "tubewatch/control/path_follower.hpp"
 #include "tubewatch/core/error.hpp"
+#include "tubewatch/simulation/drone_plant.hpp"
 
 namespace tubewatch {
 namespace {
@@ -20,49 +20,6 @@ std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) {
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
   return z ^ (z >> 31);
 }
-
-// The drone, its wind and its delayed command channel, advanced in time.
-class Plant {
- public:
-  Plant(const SimulatorSettings& s, const DroneState& initial, const Vec3& initial_command)
-      : s_(s), wind_(s.wind, derive_seed(s.seed, 1)), state_(initial), effective_(initial_command) {}
-
-  // The command sent at time t acts from t + latency.
-  void send(double t, const Vec3& command) { pending_.push_back({t + s_.dynamics.latency_s, command}); }
-
-  // Integrates from the current time to t_end (> current time).
-  void advance_to(double t_end) {
-    const double span = t_end - t_;
-    if (!(span > 0.0)) return;
-    const int steps = std::max(1, static_cast<int>(std::ceil(span / s_.integration_step_s - 1e-9)));
-    const double h = span / steps;
-    for (int k = 0; k < steps; ++k) {
-      const double t = t_ + k * h;
-      // A tolerance of a micro-second: a command due "now" in floating point acts now.
-      while (!pending_.empty() && pending_.front().t_effective <= t + 1e-6) {
-        effective_ = pending_.front().command;
-        pending_.pop_front();
-      }
-      state_ = step_dynamics(s_.dynamics, state_, effective_, wind_.at(t), h);
-    }
-    t_ = t_end;
-  }
-
-  void set_time(double t) { t_ = t; }
-  const DroneState& state() const { return state_; }
-
- private:
-  struct Pending {
-    double t_effective;
-    Vec3 command;
-  };
-  const SimulatorSettings& s_;
-  WindModel wind_;
-  DroneState state_;
-  Vec3 effective_;
-  std::deque<Pending> pending_;
-  double t_ = 0.0;
-};
 
 }  // namespace
 
@@ -96,7 +53,7 @@ SimulatedFlight simulate_flight(const std::vector<Vec3>& path, const PiSettings&
   PathFollower follower(path, controller);  // validates the controller and the path
   DroneState initial;
   initial.position = path.front();
-  Plant plant(settings, initial, Vec3{});
+  DronePlant plant(settings, derive_seed(settings.seed, 1), initial, Vec3{});
   MotionCapture mocap(settings.mocap, derive_seed(settings.seed, 2));
 
   SimulatedFlight out;
@@ -138,7 +95,8 @@ FlightLog replay_commands(const FlightLog& log, const SimulatorSettings& setting
   DroneState initial;
   initial.position = log.samples.front().position;
   initial.velocity = initial_velocity;
-  Plant plant(settings, initial, acting_command.value_or(log.samples.front().command));
+  DronePlant plant(settings, derive_seed(settings.seed, 1), initial,
+                   acting_command.value_or(log.samples.front().command));
   plant.set_time(log.samples.front().t);
   // One fresh frame per logged sample (the log's own rate), whatever mocap.rate_hz says.
   MocapSettings per_sample = settings.mocap;
