@@ -12,10 +12,13 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <random>
+#include <string>
 #include <vector>
 
 #include "tubewatch/planning/path_postprocess.hpp"
 #include "tubewatch/planning/planner.hpp"
+#include "tubewatch/planning/point_index.hpp"
 #include "tubewatch/planning/rrt_star.hpp"
 #include "tubewatch/scene/default_scene.hpp"
 #include "tubewatch/scene/scene_checker.hpp"
@@ -40,7 +43,8 @@ namespace {
 
 using namespace tubewatch;
 
-constexpr int kSeeds = 10;
+constexpr int kSeeds = 10;      // BM_PlanningVsOmpl
+constexpr int kManySeeds = 40;  // BM_OmplCostOn40Seeds (costs only)
 
 Scene world(int id) { return id == 0 ? u2is_scene() : wall_gap_scene(); }
 const char* world_name(int id) { return id == 0 ? "u2is" : "wall-gap"; }
@@ -74,11 +78,11 @@ double thread_cpu_s() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-Runs run_tubewatch(const Scene& scene, std::size_t iterations, bool informed) {
+Runs run_tubewatch(const Scene& scene, std::size_t iterations, bool informed, int seeds = kSeeds) {
   Runs r;
   const CollisionChecker checker = make_collision_checker(scene);
   const RrtStar planner;
-  for (int k = 0; k < kSeeds; ++k) {
+  for (int k = 0; k < seeds; ++k) {
     PlannerSettings s = comparison_settings(iterations, 1000 + static_cast<std::uint64_t>(k));
     s.informed_sampling = informed;
     const double c0 = thread_cpu_s();
@@ -124,6 +128,37 @@ void BM_Rrt(benchmark::State& state) {
 }
 BENCHMARK(BM_Rrt)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
+// The crossover of PointIndex's linear batch (point_index.hpp): n rounds of the
+// planners' mix (one nearest query, one radius query of 0.5 m, one insertion)
+// with uniform points in the wall-gap world's 10 x 10 x 3 m box, for linear
+// batches of 1 (every point in nanoflann's dynamic k-d tree at once), 32, 128,
+// 512 and "all" (a pure linear scan, which loses at scale).
+void BM_PointIndex(benchmark::State& state) {
+  const auto batch = static_cast<std::size_t>(state.range(0));
+  const auto n = static_cast<std::size_t>(state.range(1));
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> ux(0, 10), uz(0, 3);
+  std::vector<Vec3> qs(n);
+  for (Vec3& q : qs) q = {ux(rng), ux(rng), uz(rng)};
+  std::vector<std::pair<std::size_t, double>> near;
+  for (auto _ : state) {
+    PointIndex index(n + 1, batch);
+    index.add({5, 5, 1.5});
+    std::size_t sink = 0;
+    for (const Vec3& q : qs) {
+      sink += index.nearest(q);
+      index.within(q, 0.5, near);
+      sink += near.size();
+      index.add(q);
+    }
+    benchmark::DoNotOptimize(sink);
+  }
+  state.SetLabel(batch >= n ? "linear scan only" : "linear batch " + std::to_string(batch));
+}
+BENCHMARK(BM_PointIndex)
+    ->ArgsProduct({{1, 32, 128, 512, 1 << 30}, {1000, 5000, 20000}})
+    ->Unit(benchmark::kMillisecond);
+
 #ifdef TUBEWATCH_HAVE_OMPL
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
@@ -156,15 +191,18 @@ class ExactMotionValidator : public ob::MotionValidator {
   const CollisionChecker& c_;
 };
 
-Runs run_ompl(const Scene& scene, std::size_t iterations, int* invalid_paths) {
+Runs run_ompl(const Scene& scene, std::size_t iterations, int* invalid_paths, int seeds = kSeeds) {
   Runs r;
   const CollisionChecker checker = make_collision_checker(scene);
-  for (int k = 0; k < kSeeds; ++k) {
+  for (int k = 0; k < seeds; ++k) {
     auto space = std::make_shared<ob::RealVectorStateSpace>(3);
+    // The same free space as ours: the arena shrunk by the arena margin (the
+    // state space's bounds, hence also OMPL's sampling set and space measure).
+    const AlignedBox arena = scene.planning_arena();
     ob::RealVectorBounds bounds(3);
     for (int i = 0; i < 3; ++i) {
-      bounds.setLow(static_cast<unsigned>(i), scene.arena.min[i]);
-      bounds.setHigh(static_cast<unsigned>(i), scene.arena.max[i]);
+      bounds.setLow(static_cast<unsigned>(i), arena.min[i]);
+      bounds.setHigh(static_cast<unsigned>(i), arena.max[i]);
     }
     space->setBounds(bounds);
     auto si = std::make_shared<ob::SpaceInformation>(space);
@@ -248,6 +286,37 @@ void BM_PlanningVsOmpl(benchmark::State& state) {
   state.SetLabel(std::string(world_name(w)) + ", 10 seeds, medians");
 }
 BENCHMARK(BM_PlanningVsOmpl)
+    ->ArgsProduct({{0, 1}, {1000, 5000, 20000}})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+
+// Median costs on 40 seeds (1000 ... 1039 for us; OMPL continues its global
+// seed's stream), same settings as BM_PlanningVsOmpl; times are not reported.
+void BM_OmplCostOn40Seeds(benchmark::State& state) {
+  static const bool quiet = [] {
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    ompl::RNG::setSeed(20261213);
+    return true;
+  }();
+  (void)quiet;
+  const int w = static_cast<int>(state.range(0));
+  const auto iterations = static_cast<std::size_t>(state.range(1));
+  const Scene scene = world(w);
+  Runs tw, om;
+  int invalid = 0;
+  for (auto _ : state) {
+    tw = run_tubewatch(scene, iterations, /*informed=*/true, kManySeeds);
+    om = run_ompl(scene, iterations, &invalid, kManySeeds);
+  }
+  state.counters["tw_cost_m"] = median(tw.cost);
+  state.counters["ompl_cost_m"] = median(om.cost);
+  state.counters["cost_ratio"] = median(tw.cost) / median(om.cost);
+  state.counters["tw_fail"] = tw.failures;
+  state.counters["ompl_fail"] = om.failures;
+  state.counters["ompl_invalid"] = invalid;
+  state.SetLabel(std::string(world_name(w)) + ", 40 seeds, medians");
+}
+BENCHMARK(BM_OmplCostOn40Seeds)
     ->ArgsProduct({{0, 1}, {1000, 5000, 20000}})
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "tubewatch/control/path_follower.hpp"
+#include "tubewatch/arithmetic/interval.hpp"
 #include "tubewatch/core/error.hpp"
 #include "tubewatch/geometry/box_distance.hpp"
 #include "tubewatch/io/model_file.hpp"
@@ -29,20 +30,28 @@ std::string fmt(double v) {
 
 std::string fmt(const Vec3& p) { return "(" + fmt(p.x) + ", " + fmt(p.y) + ", " + fmt(p.z) + ")"; }
 
-// The planning scene at time t: every obstacle enlarged by its margin; a moving one
-// replaced by the hull of where its bounds allow it over [t, t + lookahead].
-Scene planning_scene(const Scene& scene, const std::vector<double>& margin, double t, double lookahead) {
+}  // namespace
+
+Scene mission_planning_scene(const Scene& scene, const std::vector<double>& margin, double t, double lookahead) {
+  if (margin.size() != scene.obstacles.size()) throw SettingError("mission_planning_scene: one margin per obstacle");
+  if (!(std::isfinite(t) && t >= 0) || !(std::isfinite(lookahead) && lookahead >= 0)) {
+    throw SettingError("mission_planning_scene: t and lookahead must be finite and >= 0");
+  }
+  // [t, t + lookahead], its upper bound rounded up (interval addition).
+  const Interval window = Interval(t) + Interval(0.0, lookahead);
   Scene ps = scene;
   for (std::size_t i = 0; i < ps.obstacles.size(); ++i) {
     Obstacle& o = ps.obstacles[i];
     if (o.velocity) {
+      // The obstacle at time tau lies in box + tau * v with v in [velocity]:
+      // over the window, in box + window * [velocity] (interval product and sum,
+      // outward-rounded: an enclosure).
       AlignedBox b = o.box;
       for (int a = 0; a < 3; ++a) {
         const auto& v = (*o.velocity)[static_cast<std::size_t>(a)];
-        const double lo = std::min({t * v[0], (t + lookahead) * v[0], t * v[1], (t + lookahead) * v[1]});
-        const double hi = std::max({t * v[0], (t + lookahead) * v[0], t * v[1], (t + lookahead) * v[1]});
-        b.min[a] = o.box.min[a] + lo;
-        b.max[a] = o.box.max[a] + hi;
+        const Interval sweep = window * Interval(v[0], v[1]);
+        b.min[a] = (Interval(o.box.min[a]) + sweep).lb();
+        b.max[a] = (Interval(o.box.max[a]) + sweep).ub();
       }
       o.box = b;
       o.velocity.reset();
@@ -51,6 +60,8 @@ Scene planning_scene(const Scene& scene, const std::vector<double>& margin, doub
   }
   return ps;
 }
+
+namespace {
 
 double true_clearance(const Scene& scene, const Vec3& p, double t) {
   double c = std::numeric_limits<double>::infinity();
@@ -106,38 +117,55 @@ MissionResult run_mission(const Scene& scene, const UncertainModel& model, const
 
   // Plans from p at time t with the current margins; empty when no safe plan.
   auto plan_from = [&](const Vec3& p, double t, std::size_t attempt) -> std::vector<Vec3> {
-    const Scene ps = planning_scene(scene, margin, t, st.plan_lookahead_s);
+    const Scene ps = mission_planning_scene(scene, margin, t, st.plan_lookahead_s);
     const CollisionChecker checker = make_collision_checker(ps);
-    // Inside an enlarged obstacle: back off first, straight out through the nearest
-    // face of the enlarged boxes that contain p (the segment must be free of the
-    // scene's own inflated obstacles), then plan from there.
+    // Inside an enlarged obstacle, or closer to an arena face than the arena
+    // margin: back off first, straight out through the nearest face of the
+    // enlarged boxes that contain p and/or straight back into the planning arena,
+    // then plan from there. The back-off segment must be free of the scene's own
+    // inflated (swept) obstacles; it may start outside the planning arena, so it
+    // is checked in the raw arena.
     std::vector<Vec3> prefix{p};
     Vec3 from = p;
     if (!checker.is_free(p)) {
-      const CollisionChecker scene_checker = make_collision_checker(planning_scene(scene, std::vector<double>(margin.size(), 0.0), t, st.plan_lookahead_s));
+      const CollisionChecker own = make_collision_checker(
+          mission_planning_scene(scene, std::vector<double>(margin.size(), 0.0), t, st.plan_lookahead_s));
+      const CollisionChecker escape(scene.arena, own.forbidden());
       std::optional<Vec3> best;
       double best_d = std::numeric_limits<double>::infinity();
-      for (const AlignedBox& b : checker.forbidden()) {
-        if (!b.contains(p)) continue;
-        for (int a = 0; a < 3; ++a) {
-          for (const double face : {b.min[a] - 0.02, b.max[a] + 0.02}) {
-            Vec3 q = p;
-            q[a] = face;
-            const double d = std::abs(face - p[a]);
-            if (d < best_d && checker.is_free(q) && scene_checker.is_free(p, q)) {
-              best = q;
-              best_d = d;
+      const auto consider = [&](const Vec3& q) {
+        const double d = distance(p, q);
+        if (d < best_d && checker.is_free(q) && escape.is_free(p, q)) {
+          best = q;
+          best_d = d;
+        }
+      };
+      const AlignedBox& inside = checker.arena();
+      Vec3 back_in = p;  // p moved 0.02 m past the margin on every axis where it is too close to a face
+      for (int a = 0; a < 3; ++a) {
+        if (p[a] < inside.min[a]) back_in[a] = std::min(inside.min[a] + 0.02, inside.max[a]);
+        if (p[a] > inside.max[a]) back_in[a] = std::max(inside.max[a] - 0.02, inside.min[a]);
+      }
+      for (const Vec3& base : {p, back_in}) {
+        consider(base);
+        for (const AlignedBox& b : checker.forbidden()) {
+          if (!b.contains(base)) continue;
+          for (int a = 0; a < 3; ++a) {
+            for (const double face : {b.min[a] - 0.02, b.max[a] + 0.02}) {
+              Vec3 q = base;
+              q[a] = face;
+              consider(q);
             }
           }
         }
       }
       if (!best) {
-        event(t, "no-safe-plan", "the current position " + fmt(p) + " is inside an enlarged obstacle, no way out");
+        event(t, "no-safe-plan", "the current position " + fmt(p) + " is inside an enlarged obstacle or too close to the arena's faces, no way out");
         return {};
       }
       from = *best;
       prefix.push_back(from);
-      event(t, "back-off", "to " + fmt(from) + " (out of the enlarged obstacles)");
+      event(t, "back-off", "to " + fmt(from) + " (out of the enlarged obstacles, inside the planning arena)");
     }
     if (!checker.is_free(scene.goal)) {
       event(t, "no-safe-plan", "the goal is inside an enlarged obstacle");

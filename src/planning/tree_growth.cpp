@@ -121,11 +121,24 @@ PlanResult grow_tree(const CollisionChecker& checker, Vec3 start, Vec3 goal,
   PointIndex index(cap);
   std::vector<int> parent;
   std::vector<double> cost, edge_len;
-  std::vector<std::vector<std::uint32_t>> children;
+  // Children as intrusive singly linked lists (first child, next sibling): no
+  // allocation per vertex, unlike a vector of child vectors.
+  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> first_child, next_sibling;
   parent.reserve(cap);
   cost.reserve(cap);
   edge_len.reserve(cap);
-  children.reserve(cap);
+  first_child.reserve(cap);
+  next_sibling.reserve(cap);
+  const auto link_child = [&](std::size_t par, std::uint32_t v) {
+    next_sibling[v] = first_child[par];
+    first_child[par] = v;
+  };
+  const auto unlink_child = [&](std::size_t par, std::uint32_t v) {
+    std::uint32_t* at = &first_child[par];
+    while (*at != v) at = &next_sibling[*at];  // v is a child of par
+    *at = next_sibling[v];
+  };
 
   std::vector<GoalVertex> goal_vertices;
   const auto add_vertex = [&](Vec3 p, int par, double len) {
@@ -133,8 +146,9 @@ PlanResult grow_tree(const CollisionChecker& checker, Vec3 start, Vec3 goal,
     parent.push_back(par);
     edge_len.push_back(len);
     cost.push_back(par < 0 ? 0.0 : cost[static_cast<std::size_t>(par)] + len);
-    children.emplace_back();
-    if (par >= 0) children[static_cast<std::size_t>(par)].push_back(static_cast<std::uint32_t>(v));
+    first_child.push_back(kNone);
+    next_sibling.push_back(kNone);
+    if (par >= 0) link_child(static_cast<std::size_t>(par), static_cast<std::uint32_t>(v));
     const double dg = distance(p, goal);
     if (dg <= s.goal_tolerance) {
       // End exactly at the goal when the last segment is free; else at p.
@@ -166,7 +180,54 @@ PlanResult grow_tree(const CollisionChecker& checker, Vec3 start, Vec3 goal,
   };
   std::vector<Candidate> cands;
   std::vector<std::uint32_t> stack;
+  // Near(V, x, min(gamma (log n / n)^(1/d), eta)), n = card(V) + 1 as in OMPL.
+  const auto radius = [&] {
+    const double n = static_cast<double>(index.size() + 1);
+    return std::min(gamma * std::cbrt(std::log(n) / n), s.step);
+  };
+  // Makes `par` the parent of v over an edge of length len, and propagates the
+  // new cost-to-come to v's whole subtree. Callers only call it when
+  // cost[par] + len < cost[v]: then par is not in v's subtree (every vertex
+  // there costs at least cost[v], floating-point sums of non-negative terms
+  // being monotone), so the result is still a tree.
+  const auto reparent = [&](std::size_t v, std::size_t par, double len) {
+    unlink_child(static_cast<std::size_t>(parent[v]), static_cast<std::uint32_t>(v));
+    parent[v] = static_cast<int>(par);
+    edge_len[v] = len;
+    link_child(par, static_cast<std::uint32_t>(v));
+    stack.assign(1, static_cast<std::uint32_t>(v));
+    while (!stack.empty()) {
+      const std::uint32_t w = stack.back();
+      stack.pop_back();
+      cost[w] = cost[static_cast<std::size_t>(parent[w])] + edge_len[w];
+      for (std::uint32_t ch = first_child[w]; ch != kNone; ch = next_sibling[ch]) stack.push_back(ch);
+    }
+  };
 
+  // The cheapest parent with a free segment for the existing vertex g among
+  // its neighbours, when cheaper than its current one (then rewired).
+  const auto reconnect = [&](std::size_t g) {
+    const Vec3 x = index.point(g);
+    index.within(x, radius(), near);
+    cands.clear();
+    for (const auto& [v, d2] : near) {
+      const double dv = std::sqrt(d2);
+      if (dv == 0) continue;
+      const double c = cost[v] + dv;
+      if (c < cost[g]) cands.push_back({v, dv, c, -1});
+    }
+    std::sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) {
+      return a.c < b.c || (a.c == b.c && a.v < b.v);
+    });
+    for (const Candidate& c : cands) {
+      if (checker.is_free(index.point(c.v), x)) {
+        reparent(g, c.v, c.d);
+        return;
+      }
+    }
+  };
+
+  std::vector<std::size_t> path_vertices;
   PlanResult result;
   double best = best_solution(nullptr);
   std::size_t it = 0;
@@ -191,10 +252,7 @@ PlanResult grow_tree(const CollisionChecker& checker, Vec3 start, Vec3 goal,
             gamma = rrt_star_gamma_for_volume(std::min(arena_volume, spheroid));
             gamma_cost = best;
           }
-          // Near(V, x_new, min(gamma (log n / n)^(1/d), eta)), n = card(V) + 1 as in OMPL.
-          const double n = static_cast<double>(index.size() + 1);
-          const double r = std::min(gamma * std::cbrt(std::log(n) / n), s.step);
-          index.within(x_new, r, near);
+          index.within(x_new, radius(), near);
           cands.clear();
           bool has_nearest = false;
           for (const auto& [v, d2] : near) {
@@ -230,23 +288,37 @@ PlanResult grow_tree(const CollisionChecker& checker, Vec3 start, Vec3 goal,
             if (c.free != 1) continue;
             // An ancestor of x_new never passes the test above (costs grow
             // along tree paths), so this keeps a tree.
-            auto& siblings = children[static_cast<std::size_t>(parent[c.v])];
-            siblings.erase(std::find(siblings.begin(), siblings.end(), static_cast<std::uint32_t>(c.v)));
-            parent[c.v] = static_cast<int>(v_new);
-            edge_len[c.v] = c.d;
-            children[v_new].push_back(static_cast<std::uint32_t>(c.v));
-            // Propagate the new cost-to-come to the whole subtree.
-            stack.assign(1, static_cast<std::uint32_t>(c.v));
-            while (!stack.empty()) {
-              const std::uint32_t w = stack.back();
-              stack.pop_back();
-              cost[w] = cost[static_cast<std::size_t>(parent[w])] + edge_len[w];
-              for (std::uint32_t ch : children[w]) stack.push_back(ch);
-            }
+            reparent(c.v, v_new, c.d);
           }
         }
         best = best_solution(nullptr);
       }
+    } else if (optimal && x_rand == goal && best < kInf) {
+      // The goal drawn again (goal bias) once it is a vertex: x_near is the goal
+      // vertex itself. Choose its parent again among its current neighbours:
+      // their costs may have dropped by rewiring since the goal was connected,
+      // and a rewire only ever looks at the new vertex's neighbourhood. (OMPL's
+      // RRTstar gets the same effect by adding the goal again as a duplicate
+      // state, which picks the cheapest parent.) Costs only decrease.
+      reconnect(nearest);
+      best = best_solution(nullptr);
+    }
+    if (optimal && best < kInf && s.path_reconnect_period > 0 && it % s.path_reconnect_period == 0) {
+      // Path reconnection: each vertex of the best path, from the start
+      // side to the goal, chooses again its cheapest parent among its current
+      // neighbours. Rewiring lowers the costs of x_new's neighbours' subtrees but
+      // never tells the vertices beside them, so a path vertex may keep a parent
+      // that has become the dearer choice; this catches those along the one path
+      // that matters, for about one radius query per path vertex every
+      // path_reconnect_period iterations. Costs only decrease.
+      std::size_t which = 0;
+      (void)best_solution(&which);
+      path_vertices.clear();
+      for (int v = static_cast<int>(goal_vertices[which].v); v > 0; v = parent[static_cast<std::size_t>(v)]) {
+        path_vertices.push_back(static_cast<std::size_t>(v));
+      }
+      for (auto v = path_vertices.rbegin(); v != path_vertices.rend(); ++v) reconnect(*v);
+      best = best_solution(nullptr);
     }
     if (observer) observer(it, best);
     if (!optimal && s.stop_at_first_solution && best < kInf) break;

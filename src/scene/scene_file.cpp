@@ -84,7 +84,7 @@ class Reader : public YamlReader {
   Scene scene(const YAML::Node& root) const {
     if (!root || root.IsNull()) throw InputError({source(), 1, "arena"}, "empty scene file");
     require_map(root, "(top level)");
-    check_keys(root, "", {"arena", "obstacles", "inflation", "start", "goal"});
+    check_keys(root, "", {"arena", "arena_margin", "obstacles", "inflation", "start", "goal"});
     Scene s;
     s.source = source();
     const YAML::Node arena = get(root, "arena", "arena");
@@ -108,6 +108,22 @@ class Reader : public YamlReader {
       s.inflation = number(inf, "inflation");
       if (s.inflation < 0) fail(inf, "inflation", "negative inflation");
     }
+    // The planning arena: the arena shrunk by the margin (default: the inflation),
+    // so that the drone's centre keeps it from every face as from every obstacle.
+    const YAML::Node margin = root["arena_margin"];
+    if (margin) {
+      s.arena_margin = number(margin, "arena_margin");
+      if (*s.arena_margin < 0) fail(margin, "arena_margin", "negative arena margin");
+    }
+    const AlignedBox shrunk = s.planning_arena();
+    for (int i = 0; i < 3; ++i) {
+      if (shrunk.min[i] > shrunk.max[i]) {
+        const std::string why = "the arena vanishes on axis " + std::string(1, "xyz"[i]) + " once shrunk by " +
+                                std::to_string(s.effective_arena_margin()) + " m on every side";
+        if (margin) fail(margin, "arena_margin", why);
+        fail(arena, "arena", why + " (the inflation; set arena_margin to override)");
+      }
+    }
     const YAML::Node start = get(root, "start", "start");
     const YAML::Node goal = get(root, "goal", "goal");
     s.start = vec3(start, "start");
@@ -119,6 +135,10 @@ class Reader : public YamlReader {
 
   void check_point(const Scene& s, Vec3 p, const YAML::Node& at, const std::string& field) const {
     if (!s.arena.contains(p)) fail(at, field, "outside the arena");
+    if (!s.planning_arena().contains(p)) {
+      fail(at, field, "closer than the arena margin " + std::to_string(s.effective_arena_margin()) +
+                          " m to an arena face (the drone's centre must keep it; arena_margin, default the inflation)");
+    }
     for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
       if (s.inflated(i).contains(p)) {
         fail(at, field, "inside obstacle '" + s.obstacles[i].name + "' inflated by " + std::to_string(s.inflation) + " m");
@@ -195,6 +215,7 @@ std::string to_yaml(const Scene& s) {
     }
   }
   out += "inflation: " + num(s.inflation) + "\n";
+  if (s.arena_margin) out += "arena_margin: " + num(*s.arena_margin) + "\n";
   out += "start: " + vec(s.start) + "\n";
   out += "goal: " + vec(s.goal) + "\n";
   return out;

@@ -47,7 +47,8 @@ bool dense_segment_free(const Scene& s, Vec3 a, Vec3 b) {
   const int n = 200;
   for (int k = 0; k <= n; ++k) {
     const Vec3 p = a + (b - a) * (static_cast<double>(k) / n);
-    if (!s.arena.inflated(1e-12).contains(p)) return false;
+    // The drone's centre keeps the arena margin from every face (planning arena).
+    if (!s.planning_arena().inflated(1e-12).contains(p)) return false;
     for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
       if (s.inflated(i).contains_strictly(p)) return false;
     }
@@ -67,7 +68,8 @@ void check_result(const Scene& s, const PlanResult& r, const PlannerSettings& st
     EXPECT_LE(distance(r.path[i - 1], r.path[i]), st.step * (1 + 1e-12) + st.goal_tolerance) << "edge " << i;
   }
   EXPECT_NEAR(r.cost, path_length(r.path), 1e-9);
-  EXPECT_GE(r.cost, distance(s.start, s.goal) * (1 - 1e-12));  // triangle inequality
+  // Triangle inequality (the path may end within the tolerance, not at the goal).
+  EXPECT_GE(r.cost, distance(s.start, r.path.back()) * (1 - 1e-12));
   EXPECT_EQ(r.tree_nodes.size(), r.vertices);
   EXPECT_EQ(r.tree_parents.size(), r.vertices);
   EXPECT_LE(r.iterations, st.max_iterations);
@@ -238,9 +240,14 @@ TEST(Planners, DefaultGammaIsKaramanFrazzoliTimesOmplFactor) {
 }
 
 TEST(PointIndex, NearestAndRadiusMatchBruteForce) {
+  // Every linear batch: 1 (all in the k-d tree), odd sizes, the default, and one
+  // larger than the test (a pure linear scan): the same answers as brute force.
+  for (const std::size_t batch : {std::size_t{1}, std::size_t{7}, std::size_t{100}, PointIndex::kDefaultLinearBatch,
+                                  std::size_t{1} << 20}) {
+  SCOPED_TRACE("linear batch " + std::to_string(batch));
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(-1, 1);
-  PointIndex index(64);  // a small hint: must still work beyond it
+  PointIndex index(64, batch);  // a small hint: must still work beyond it
   std::vector<Vec3> pts;
   std::vector<std::pair<std::size_t, double>> found;
   for (int k = 0; k < 3000; ++k) {
@@ -263,6 +270,35 @@ TEST(PointIndex, NearestAndRadiusMatchBruteForce) {
     EXPECT_EQ(got, want);
   }
   EXPECT_EQ(index.size(), 3000u);
+  }
+  EXPECT_THROW(PointIndex(16, 0), SettingError);
+}
+
+TEST(RrtStar, PathsKeepTheArenaMarginFromEveryFace) {
+  // A narrow hall whose straight line runs 0.05 m from the floor: the planner
+  // must keep the drone's centre `inflation` (the default arena margin) above it.
+  Scene s;
+  s.arena = {{0, 0, 0}, {6, 2, 2}};
+  s.inflation = 0.12168;
+  s.obstacles = {{"pillar", {{2.8, 0, 0}, {3.2, 1.4, 2}}, std::nullopt}};
+  s.start = {0.5, 1.0, 0.2};
+  s.goal = {5.5, 1.0, 0.2};
+  PlannerSettings st;
+  st.max_iterations = 1500;
+  const PlanResult r = RrtStar().plan(s, st);
+  ASSERT_TRUE(r.success);
+  const double m = s.inflation;
+  for (const Vec3& p : r.tree_nodes) {
+    for (int a = 0; a < 3; ++a) {
+      ASSERT_GE(p[a] - s.arena.min[a], m);
+      ASSERT_GE(s.arena.max[a] - p[a], m);
+    }
+  }
+  // A start closer than the margin to a face is refused, unless the margin is lowered.
+  s.start = {0.5, 1.0, 0.05};
+  EXPECT_THROW((void)RrtStar().plan(s, st), InputError);
+  s.arena_margin = 0.0;
+  EXPECT_TRUE(RrtStar().plan(s, st).success);
 }
 
 }  // namespace

@@ -2,7 +2,9 @@
 // data; every error names file, line and field; YAML round trip.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <sstream>
 
@@ -147,7 +149,8 @@ std::vector<BadCase> bad_cases() {
       {"negative size", kArena + "obstacles:\n  - {name: a, origin: [1, 1, 1], size: [1, -1, 1]}\n" + kEnds, 3,
        "obstacles[0].size"},
       {"start in inflated obstacle",
-       kArena + "obstacles:\n  - {name: a, min: [1, 1, 0], max: [2, 2, 2]}\ninflation: 0.6\n" + kEnds, 5, "start"},
+       kArena + "obstacles:\n  - {name: a, min: [1, 1, 0], max: [2, 2, 2]}\ninflation: 0.6\narena_margin: 0\n" + kEnds, 6,
+       "start"},
       {"goal on an inflated face",
        kArena + "obstacles:\n  - {name: a, min: [3.5, 3.5, 1.5], max: [3.9, 3.9, 2]}\ninflation: 0.5\n" + kEnds, 6,
        "goal"},
@@ -179,6 +182,14 @@ std::vector<BadCase> bad_cases() {
            kEnds,
        4, "obstacles[1].name"},
       {"obstacles not a list", kArena + "obstacles: {name: a}\n" + kEnds, 2, "obstacles"},
+      {"negative arena margin", kArena + "arena_margin: -0.1\n" + kEnds, 2, "arena_margin"},
+      {"arena margin not a number", kArena + "arena_margin: wide\n" + kEnds, 2, "arena_margin"},
+      {"arena vanishes under its margin", kArena + "arena_margin: 1.01\n" + kEnds, 2, "arena_margin"},
+      {"arena vanishes under the inflation (default margin)",
+       "arena: {min: [0, 0, 0], max: [4, 4, 0.2]}\ninflation: 0.11\nstart: [1, 1, 0.1]\ngoal: [3, 3, 0.1]\n", 1, "arena"},
+      {"start closer to a face than the inflation", kArena + "inflation: 0.6\n" + kEnds, 3, "start"},
+      {"goal closer to a face than the arena margin",
+       kArena + "inflation: 0\narena_margin: 0.6\nstart: [1, 1, 1]\ngoal: [3.5, 3.5, 1]\n", 5, "goal"},
       {"syntax error", kArena + "start: [0.5, 0.5, 1\ngoal: [3.5, 3.5, 1]\n", 0, "(syntax)"},
   };
 }
@@ -200,6 +211,77 @@ TEST(SceneFile, EveryErrorNamesFileLineAndField) {
       EXPECT_NE(std::string(e.what()).find("bad.yaml:"), std::string::npos) << e.what();
     }
   }
+}
+
+TEST(SceneFile, ArenaMarginDefaultsToTheInflation) {
+  const std::string ends = "start: [1, 1, 1]\ngoal: [3, 3, 1]\n";
+  const Scene d = parse_scene(kArena + "inflation: 0.25\n" + ends, "t.yaml");
+  EXPECT_FALSE(d.arena_margin.has_value());
+  EXPECT_EQ(d.effective_arena_margin(), 0.25);
+  // 0.25 is a power of two: every shrunk bound is exact.
+  EXPECT_EQ(d.planning_arena(), (AlignedBox{{0.25, 0.25, 0.25}, {3.75, 3.75, 1.75}}));
+  const Scene z = parse_scene(kArena + "inflation: 0.25\narena_margin: 0\n" + ends, "t.yaml");
+  EXPECT_EQ(z.planning_arena(), z.arena);
+  const Scene w = parse_scene(kArena + "inflation: 0.25\narena_margin: 0.5\n" + ends, "t.yaml");
+  EXPECT_EQ(w.planning_arena(), (AlignedBox{{0.5, 0.5, 0.5}, {3.5, 3.5, 1.5}}));
+  // A point at exactly the margin is accepted (closed boxes, as for obstacles).
+  EXPECT_NO_THROW((void)parse_scene(kArena + "inflation: 0.5\nstart: [0.5, 3.5, 1.5]\ngoal: [3, 3, 1]\n", "t.yaml"));
+  // The key round-trips, and an explicit margin equal to the inflation is the same geometry.
+  EXPECT_TRUE(parse_scene(to_yaml(w), "rt").same_geometry(w));
+  const Scene same = parse_scene(kArena + "inflation: 0.25\narena_margin: 0.25\n" + ends, "t.yaml");
+  EXPECT_TRUE(same.same_geometry(d));
+  EXPECT_FALSE(w.same_geometry(d));
+}
+
+TEST(SceneFile, EveryShippedSceneKeepsItsEndsInsideThePlanningArena) {
+  // The planning arena is the arena shrunk by the inflation: every shipped scene
+  // and mission scene must still load (start and goal keep the margin).
+  std::size_t n = 0;
+  for (const auto* sub : {"examples/scenes", "examples/missions"}) {
+    for (const auto& e : std::filesystem::directory_iterator(test::source_dir() / sub)) {
+      const std::string f = e.path().filename().string();
+      const bool scene_file = e.path().parent_path().filename() == "scenes" || f.find(".scene.yaml") != std::string::npos;
+      if (!scene_file || e.path().extension() != ".yaml") continue;
+      SCOPED_TRACE(e.path().string());
+      Scene s;
+      ASSERT_NO_THROW(s = load_scene(e.path()));
+      EXPECT_TRUE(s.planning_arena().contains(s.start));
+      EXPECT_TRUE(s.planning_arena().contains(s.goal));
+      ++n;
+    }
+  }
+  EXPECT_GE(n, 7u);  // 3 scenes + 4 mission scenes
+  for (const Scene& s : {u2is_scene(), u2is_paper_scene(), wall_gap_scene()}) {
+    EXPECT_TRUE(s.planning_arena().contains(s.start)) << s.source;
+    EXPECT_TRUE(s.planning_arena().contains(s.goal)) << s.source;
+  }
+}
+
+TEST(SceneFile, PlanningArenaIsRoundedInward) {
+  // Oracle: x86-64 long double has a 64-bit significand, so min + m is exact in it
+  // when the magnitudes are within 2^10 of each other (53 + 10 + 1 bits): each
+  // shrunk bound must be on the inner side of the exact value, and the next
+  // double outward must not be (the tightest inward rounding).
+  static_assert(std::numeric_limits<long double>::digits >= 64, "needs x87 extended precision");
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> mag(0.1, 50), marg(0.05, 1);
+  int inexact = 0;
+  for (int k = 0; k < 20000; ++k) {
+    Scene s;
+    const double lo = -mag(rng), hi = mag(rng);
+    s.arena = {{lo, lo, lo}, {hi, hi, hi}};
+    s.arena_margin = marg(rng);
+    const long double m = *s.arena_margin;
+    const AlignedBox p = s.planning_arena();
+    const long double exact_min = static_cast<long double>(s.arena.min.x) + m;
+    const long double exact_max = static_cast<long double>(s.arena.max.x) - m;
+    ASSERT_GE(static_cast<long double>(p.min.x), exact_min) << k;
+    ASSERT_LT(static_cast<long double>(std::nextafter(p.min.x, -HUGE_VAL)), exact_min) << k;
+    ASSERT_LE(static_cast<long double>(p.max.x), exact_max) << k;
+    ASSERT_GT(static_cast<long double>(std::nextafter(p.max.x, HUGE_VAL)), exact_max) << k;
+    inexact += static_cast<long double>(s.arena.min.x + *s.arena_margin) != exact_min;
+  }
+  EXPECT_GT(inexact, 1000);  // the rounding is exercised
 }
 
 TEST(SceneFile, MissingFileIsAnInputError) {

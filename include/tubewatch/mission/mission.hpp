@@ -13,10 +13,16 @@
 //   4. when no safe plan exists (the planner fails, the margin limit is reached, or
 //      the replan budget is spent) say so, hold position for hold_s and land: the
 //      mission ends without flying on.
-// Moving obstacles are planned around as the box they sweep over [t, t +
-// plan_lookahead_s] (their velocity bounds); the monitor checks their swept boxes
-// tick by tick. The monitor always checks the scene's own obstacles (inflated by
-// the scene's inflation): the planning margins only move the path.
+// Every plan (the first at t = 0 and each replan at time t) is made in
+// mission_planning_scene(): a moving obstacle is planned around as the box it
+// may sweep over [t, t + plan_lookahead_s] given its velocity bounds
+// (outward-rounded), so a path that would cross where it can be in that window
+// is never chosen; the monitor checks the swept boxes tick by tick and the loop
+// replans when the obstacle comes closer later. The planner keeps the drone's
+// centre the scene's arena margin from the arena faces (Scene::planning_arena);
+// a drone measured closer than that backs off into the planning arena first.
+// The monitor always checks the scene's own obstacles (inflated by the scene's
+// inflation): the planning margins only move the path.
 //
 // Truth (for the report, never seen by the loop): a collision is a true contact, the
 // simulated drone's centre within kTelloDiagonal / 2 of a raw obstacle (a moving one
@@ -55,7 +61,15 @@ struct MissionSettings {
   double replan_cooldown_s = 0.5;
   double max_duration_s = 60.0;    ///< mission time limit, s (> 0)
   double hold_s = 2.0;             ///< hover this long before landing when no safe plan, s
-  double plan_lookahead_s = 2.0;   ///< moving obstacles are planned around over this, s
+  /// Moving obstacles are planned around as the box they may sweep over
+  /// [t, t + plan_lookahead_s] from the plan's time t, s (>= 0; 0: where they
+  /// may be at t). 2 s: twice the monitor's default horizon, so the stretch of
+  /// the plan flown before the monitor can see a conflict coming is clear of
+  /// wherever the obstacle's bounds let it go; a window as long as the whole
+  /// flight would sweep a slow obstacle across the hall and wall it off, and the
+  /// alarms and replans take care of later times (each replan sweeps from its
+  /// own time). The moving-obstacle scenario uses 3 s.
+  double plan_lookahead_s = 2.0;
   /// Half-width of the measurement box for the monitor, m; nullopt: the mocap noise.
   std::optional<double> sensor_box_m;
   /// A given first path (start ... goal) instead of the first RRT* plan (replans
@@ -85,6 +99,17 @@ struct MissionResult {
   std::vector<Vec3> truth;          ///< the true trajectory, one point per control loop
   std::size_t monitor_outliers = 0;
 };
+
+/// The scene a (re)plan at time t is made in: obstacle i enlarged by margin[i]
+/// (m, the loop's planning margin; margin.size() must be the obstacle count),
+/// and a moving obstacle replaced by the static box box + [t, t + lookahead] *
+/// [velocity] per axis, in outward-rounded interval arithmetic: an enclosure of
+/// every position the obstacle's bounds allow over the window (velocities
+/// constant or not, as long as they stay in their bounds). Arena, arena margin,
+/// inflation, start and goal are the scene's. Throws SettingError when
+/// margin.size() differs from the obstacle count or t, lookahead are not finite
+/// and >= 0.
+Scene mission_planning_scene(const Scene& scene, const std::vector<double>& margin, double t, double lookahead);
 
 /// Runs the mission in `scene` from scene.start to scene.goal with `model` as the
 /// monitor's model. Throws SettingError on bad settings or model.

@@ -33,6 +33,10 @@ struct PlannerSettings {
   /// would make neighbourhoods needlessly crowded.
   double gamma = 0.0;
   /// Rate at which the goal itself is taken as the random sample (paper III-A).
+  /// RRT*: once the goal is a vertex, drawing it again makes the goal vertex
+  /// choose again its cheapest parent among its current neighbours (OMPL's
+  /// RRTstar does the same by adding a duplicate goal state), instead of a
+  /// wasted sample.
   double goal_bias = 0.05;
   /// Iterations (samples drawn). RRT stops at its first solution when
   /// stop_at_first_solution; RRT* uses the whole budget.
@@ -52,6 +56,17 @@ struct PlannerSettings {
   /// bias) in the prolate spheroid of points whose start + goal distance is
   /// below c (Gammell et al., Informed RRT*, IROS 2014), clipped to the arena.
   bool informed_sampling = true;
+  /// RRT*: every this many iterations once a solution exists (at iterations
+  /// that are multiples of it, so that a run of N iterations is the first N of
+  /// a longer one with the same seed), each vertex of the best path, from the start side, chooses again
+  /// its cheapest parent with a free segment among its current neighbours
+  /// (radius as above). Rewiring lowers the costs in x_new's neighbours'
+  /// subtrees but never tells the vertices beside them, so a path vertex can keep
+  /// a parent that has become the dearer choice. 100: about one radius query per
+  /// path vertex per 100 iterations (a few per cent of the time), which lowers
+  /// the median cost on the wall-gap world by 1 to 2 % at 1k-20k iterations
+  /// (BM_OmplCostOn40Seeds). 0: never. Costs only decrease.
+  std::size_t path_reconnect_period = 100;
 };
 
 /// Called at every iteration with the iteration count (1-based) and the best

@@ -1,8 +1,17 @@
 #pragma once
-// PointIndex: the tree's vertices in an incremental k-d tree (nanoflann's
-// KDTreeSingleIndexDynamicAdaptor: a logarithmic family of static trees of
-// sizes 2^k, so an insertion costs amortised O(log^2 n) and a query
-// O(log^2 n); never a linear scan). Exact Euclidean distances (squared).
+// PointIndex: the tree's vertices for nearest and radius queries. The bulk is
+// an incremental k-d tree (nanoflann's KDTreeSingleIndexDynamicAdaptor: a
+// logarithmic family of static trees of sizes 2^k, so an insertion costs
+// amortised O(log^2 n) and a query O(log^2 n)); the newest points, at most
+// `linear_batch` of them, wait in a flat buffer that each query scans, and join
+// the k-d tree together once the buffer is full (one rebuild per batch instead
+// of one per point). A linear scan therefore only ever covers a bounded batch:
+// for n <= linear_batch it is the whole index (a tree over a few hundred points
+// costs more to maintain and to descend than it saves), beyond that the k-d
+// tree holds all but the last < linear_batch points. The crossover is measured
+// by `tubewatch_bench --benchmark_filter=PointIndex` (bench/bench_planning.cpp).
+// Distances are exact Euclidean distances squared (rounded to nearest, the same
+// formula in the buffer and in the tree).
 #include <cstddef>
 #include <memory>
 #include <utility>
@@ -14,8 +23,18 @@ namespace tubewatch {
 
 class PointIndex {
  public:
+  /// Default size of the linear batch (points scanned without the tree): 128,
+  /// the fastest of 1, 32, 128, 512 and "all" at 1k, 5k and 20k points in
+  /// BM_PointIndex (bench/bench_planning.cpp: the planners' mix of one nearest
+  /// query, one radius query and one insertion). At 1k points it takes 0.45x the
+  /// CPU time of batch 1 (every point in the tree at once) and 0.57x that of a
+  /// pure linear scan; at 20k, 0.81x and 0.15x.
+  static constexpr std::size_t kDefaultLinearBatch = 128;
+
   /// `capacity_hint`: the expected number of points (sizes the tree family).
-  explicit PointIndex(std::size_t capacity_hint = 1 << 20);
+  /// `linear_batch`: the most points kept out of the k-d tree (>= 1; 1 means
+  /// every point goes into the tree at once).
+  explicit PointIndex(std::size_t capacity_hint = 1 << 20, std::size_t linear_batch = kDefaultLinearBatch);
   ~PointIndex();
   PointIndex(const PointIndex&) = delete;
   PointIndex& operator=(const PointIndex&) = delete;
@@ -27,8 +46,8 @@ class PointIndex {
 
   /// Index of a point nearest to q (ties: any); requires size() > 0.
   std::size_t nearest(Vec3 q) const;
-  /// Indices of every point p with |p - q| < r (strict), into `out` (cleared),
-  /// with their squared distances, in no particular order.
+  /// Indices of every point p with |p - q|^2 < r^2 (strict), into `out`
+  /// (cleared), with their squared distances, in no particular order.
   void within(Vec3 q, double r, std::vector<std::pair<std::size_t, double>>& out) const;
 
  private:

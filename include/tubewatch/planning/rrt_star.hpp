@@ -7,7 +7,12 @@
 // through x_new, with the new costs propagated to the rewired subtrees (so every
 // vertex's cost is always the length of its tree path). Vertex costs only
 // decrease, hence the best solution cost never increases with iterations.
-// Optional informed sampling once a solution exists (PlannerSettings).
+// Two additions that only ever lower costs (PlannerSettings::goal_bias and
+// path_reconnect_period): a goal drawn again once it is a vertex re-chooses the
+// goal vertex's parent among its neighbours, and every 100 iterations each
+// vertex of the best path does the same. Optional informed sampling once a
+// solution exists (PlannerSettings). Nearest and radius queries: PointIndex
+// (a k-d tree for the bulk, a linear scan of at most 128 newest points).
 #include "tubewatch/planning/planner.hpp"
 
 namespace tubewatch {

@@ -8,6 +8,9 @@
 //     - {name: b, origin: [x, y, z], size: [dx, dy, dz]}   # the paper's form
 //     - {name: c, min: [...], max: [...], velocity: [[vx_lo, vx_hi], [vy_lo, vy_hi], [vz_lo, vz_hi]]}
 //   inflation: 0.12168        # optional, default kTelloDiagonal; >= 0
+//   arena_margin: 0.12168     # optional, default = inflation; >= 0: the drone's
+//                             # centre keeps this from every arena face when
+//                             # planning (Scene::planning_arena)
 //   start: [x, y, z]
 //   goal: [x, y, z]
 //
@@ -17,7 +20,11 @@
 // a negative size), both or neither of min/max and origin/size, a negative
 // inflation, a velocity with lo > hi, a duplicated obstacle name, a start or
 // goal outside the arena or inside an inflated obstacle (closed boxes: on the
-// inflated face counts as inside, at the obstacles' position at t = 0).
+// inflated face counts as inside, at the obstacles' position at t = 0), a
+// negative arena_margin, an arena that vanishes once shrunk by the margin
+// (field arena_margin, or arena when the margin is the default), a start or
+// goal closer than the margin to an arena face (a point at exactly the margin
+// is accepted).
 #include <filesystem>
 #include <string>
 #include <string_view>
