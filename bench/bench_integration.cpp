@@ -3,9 +3,12 @@
 // DroneTube/Heun/{1,3,15}: the problem DynIbex is compared on,
 //   x_i' = a_i*Kp*(wp_i - x_i) + b_i, Kp = 1, wp = (2, 1, 1), a_i in [0.8, 1],
 //   b_i in [-0.1, 0.1] constant, x(0) in [0,0.002]x[0,0.002]x[1,1.002],
-//   Heun, adaptive step, tolerance 1e-6, horizon 1, 3 or 15 s.
+//   Heun, adaptive step, tolerance 1e-6, horizon 1, 3 or 15 s, the state in
+//   second-order forms (integrate<QuadraticForm>: the configuration that meets
+//   the width target, docs/integration.md).
 // Counters: steps, width_x/y/z (final widths), exact_x (the exact final x width,
 // from the closed-form solution) and x_over_exact (width_x / exact_x - 1).
+// DroneTubeAffine/Heun/{1,3,15}: the same with the default AffineForm state.
 //
 // DroneTubeSplit/Heun/{1,3,15}: the same problem with each a_i split in two
 // (8 sub-problems, each integrated as above, final boxes hulled: sound, since
@@ -57,6 +60,7 @@ double drone_exact_width_x(double t) {
   return hi - lo;
 }
 
+template <class Num>
 void drone_tube(benchmark::State& state) {
   const double horizon = static_cast<double>(state.range(0));
   const InitialValueProblem problem = drone_problem();
@@ -66,7 +70,7 @@ void drone_tube(benchmark::State& state) {
   Tube tube;
   IntegrationStats stats;
   for (auto _ : state) {
-    tube = integrate(Drone{}, problem, horizon, s, {}, &stats);
+    tube = integrate<Num>(Drone{}, problem, horizon, s, {}, &stats);
     benchmark::DoNotOptimize(tube);
   }
   const auto w = tube.final_widths();
@@ -141,7 +145,7 @@ struct Rotation {
   }
 };
 
-template <class F>
+template <class Num = AffineForm, class F>
 void table_case(benchmark::State& state, F f, InitialValueProblem p, double horizon, IntegrationMethod m, double tol) {
   IntegratorSettings s;
   s.method = m;
@@ -149,7 +153,7 @@ void table_case(benchmark::State& state, F f, InitialValueProblem p, double hori
   Tube tube;
   IntegrationStats stats;
   for (auto _ : state) {
-    tube = integrate(f, p, horizon, s, {}, &stats);
+    tube = integrate<Num>(f, p, horizon, s, {}, &stats);
     benchmark::DoNotOptimize(tube);
   }
   state.counters["steps"] = static_cast<double>(stats.steps);
@@ -175,10 +179,25 @@ void register_table(const std::string& name, F f, const InitialValueProblem& p, 
           ->Unit(benchmark::kMillisecond);
     }
   }
+  // The same problems with the state in second-order forms (QuadraticForm), tolerance 1e-6.
+  for (auto m : {IntegrationMethod::kHeun, IntegrationMethod::kRk4, IntegrationMethod::kTaylor}) {
+    benchmark::RegisterBenchmark(("IntegrationQuadratic/" + name + "/" + to_string(m) + "/1e-6").c_str(),
+                                 [=](benchmark::State& st) { table_case<QuadraticForm>(st, f, p, horizon, m, 1e-6); })
+        ->Unit(benchmark::kMillisecond);
+  }
 }
 
 const bool registered = [] {
-  benchmark::RegisterBenchmark("DroneTube/Heun", drone_tube)->Arg(1)->Arg(3)->Arg(15)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("DroneTube/Heun", drone_tube<QuadraticForm>)
+      ->Arg(1)
+      ->Arg(3)
+      ->Arg(15)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("DroneTubeAffine/Heun", drone_tube<AffineForm>)
+      ->Arg(1)
+      ->Arg(3)
+      ->Arg(15)
+      ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("DroneTubeSplit/Heun", drone_tube_split)
       ->Arg(1)
       ->Arg(3)

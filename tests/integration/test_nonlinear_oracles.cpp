@@ -149,6 +149,37 @@ TEST(NonlinearOracles, EulerIsSoundToo) {
   check_problem("vanderpol", VanDerPol{}, vdp(), 1.0, 60, {IntegrationMethod::kEuler}, 1e-6, 15);
 }
 
+// The same problems with the state in second-order forms (quadratic_state.hpp).
+// The Taylor method with QuadraticForm is the slow combination (sanitizer build):
+// it runs on Van der Pol here and on every problem in the Long case.
+const auto kHeunRk4 = {IntegrationMethod::kHeun, IntegrationMethod::kRk4};
+TEST(NonlinearOraclesQuadratic, VanDerPol) {
+  check_problem<QuadraticForm>("vanderpol-quadratic", VanDerPol{}, vdp(), 3.0, 40, kAll, 1e-7, 41);
+}
+TEST(NonlinearOraclesQuadratic, LorenzShortHorizon) {
+  check_problem<QuadraticForm>("lorenz-quadratic", Lorenz{}, lorenz(), 0.5, 40, kHeunRk4, 1e-6, 42);
+}
+TEST(NonlinearOraclesQuadratic, Brusselator) {
+  check_problem<QuadraticForm>("brusselator-quadratic", Brusselator{}, brusselator(), 4.0, 40, kHeunRk4, 1e-7, 43);
+}
+TEST(NonlinearOraclesQuadratic, PendulumAndEuler) {
+  check_problem<QuadraticForm>("pendulum-quadratic", Pendulum{}, pendulum(), 2.0, 40, kHeunRk4, 1e-7, 44);
+  check_problem<QuadraticForm>("vanderpol-quadratic", VanDerPol{}, vdp(), 1.0, 40, {IntegrationMethod::kEuler}, 1e-6, 45);
+}
+TEST(NonlinearOraclesQuadratic, SaturationAndAbs) {
+  InitialValueProblem p;
+  p.initial_state = {Interval(-0.2, 0.2)};
+  p.parameters = {Interval(-0.05, 0.05)};
+  const Tube tube = integrate<QuadraticForm>(Saturated{}, p, 3.0, settings(IntegrationMethod::kHeun, 1e-7));
+  const auto rep = test::check_samples(Saturated{}, tube, test::sample_problems(p, 100, 46, 3.0));
+  EXPECT_EQ(rep.escapes, 0u) << rep.first;
+  InitialValueProblem q;
+  q.initial_state = {Interval(-0.3, -0.25)};
+  const Tube t2 = integrate<QuadraticForm>(AbsField{}, q, 2.0, settings(IntegrationMethod::kRk4, 1e-8));
+  const auto rep2 = test::check_samples(AbsField{}, t2, test::sample_problems(q, 60, 47, 2.0));
+  EXPECT_EQ(rep2.escapes, 0u) << rep2.first;
+}
+
 TEST(NonSmoothFields, SaturationSwitchesBranchSoundly) {
   InitialValueProblem p;
   p.initial_state = {Interval(-0.2, 0.2)};
@@ -193,6 +224,10 @@ TEST(NonlinearOraclesLong, ThousandsOfSamples) {
   check_problem("lorenz", Lorenz{}, lorenz(), 0.5, 3000, kAll, 1e-6, 32);
   check_problem("brusselator", Brusselator{}, brusselator(), 4.0, 3000, kAll, 1e-7, 33);
   check_problem<PendulumNum>("pendulum", Pendulum{}, pendulum(), 2.0, 3000, kAll, 1e-7, 34);
+  check_problem<QuadraticForm>("vanderpol-quadratic", VanDerPol{}, vdp(), 3.0, 3000, kAll, 1e-7, 36);
+  check_problem<QuadraticForm>("lorenz-quadratic", Lorenz{}, lorenz(), 0.5, 3000, kAll, 1e-6, 37);
+  check_problem<QuadraticForm>("brusselator-quadratic", Brusselator{}, brusselator(), 4.0, 3000, kAll, 1e-7, 38);
+  check_problem<QuadraticForm>("pendulum-quadratic", Pendulum{}, pendulum(), 2.0, 3000, kAll, 1e-7, 39);
   InitialValueProblem p;
   p.initial_state = {Interval(-0.2, 0.2)};
   p.parameters = {Interval(-0.05, 0.05)};

@@ -101,8 +101,12 @@ std::vector<T> rk_formula(const ButcherTableau& tab, const Field& field, const T
   const std::size_t dim = z.size();
   std::array<std::vector<T>, 4> k;
   std::vector<T> stage(dim, T(0.0));
+  // Components d >= n are the constant parameters: their derivative is exactly 0
+  // (evaluate_extended), so their stages and their result are z[d] exactly; they
+  // are copied instead of computed as z[d] + h * 0.
+  for (std::size_t d = n; d < dim; ++d) stage[d] = z[d];
   for (std::size_t i = 0; i < tab.stages; ++i) {
-    for (std::size_t d = 0; d < dim; ++d) {
+    for (std::size_t d = 0; d < n; ++d) {
       bool any = false;
       T acc(0.0);
       for (std::size_t l = 0; l < i; ++l) {
@@ -118,8 +122,8 @@ std::vector<T> rk_formula(const ButcherTableau& tab, const Field& field, const T
                                            : detail::lift<T>(t + detail::times_coefficient(tab.c[i], h));
     evaluate_extended<T>(field, ti, std::span<const T>(stage), n, w_center, std::span<T>(k[i]));
   }
-  std::vector<T> out(dim, T(0.0));
-  for (std::size_t d = 0; d < dim; ++d) {
+  std::vector<T> out(z.begin(), z.end());  // the parameters (d >= n) stay z[d]
+  for (std::size_t d = 0; d < n; ++d) {
     bool any = false;
     T acc(0.0);
     for (std::size_t i = 0; i < tab.stages; ++i) {

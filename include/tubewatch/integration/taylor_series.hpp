@@ -140,13 +140,24 @@ class TaylorSeries {
     w.lipschitz_ = u.lipschitz_ && v.lipschitz_;
     return w;
   }
-  /// Cauchy product (w_k = sum_j u_j v_{k-j}).
+  /// Cauchy product (w_k = sum_j u_j v_{k-j}). For Interval coefficients the
+  /// products with a coefficient that is exactly [0, 0] are skipped (each would be
+  /// [0, 0] exactly and adding it is exact, so the result is identical; constant
+  /// parameters are series with one non-zero coefficient).
   friend TaylorSeries operator*(const TaylorSeries& u, const TaylorSeries& v) {
     const std::size_t n = std::max(u.size(), v.size());
     TaylorSeries w(T(0.0), n);
+    std::size_t du = u.size(), dv = v.size();  // one past the last coefficient that may be non-zero
+    if constexpr (std::is_same_v<T, Interval>) {
+      while (du > 1 && u.c_[du - 1].lb() == 0.0 && u.c_[du - 1].ub() == 0.0) --du;
+      while (dv > 1 && v.c_[dv - 1].lb() == 0.0 && v.c_[dv - 1].ub() == 0.0) --dv;
+    }
     for (std::size_t k = 0; k < n; ++k) {
-      T s = u[0] * v[k];
-      for (std::size_t j = 1; j <= k; ++j) s = s + u[j] * v[k - j];
+      // j ranges over the indices with u_j and v_{k-j} both possibly non-zero
+      const std::size_t jlo = k + 1 > dv ? k + 1 - dv : 0, jhi = std::min(k + 1, du);
+      if (jlo >= jhi) continue;  // every product is an exact zero: w_k stays 0
+      T s = u[jlo] * v[k - jlo];
+      for (std::size_t j = jlo + 1; j < jhi; ++j) s = s + u[j] * v[k - j];
       w.c_[k] = s;
     }
     w.smooth_ = u.smooth_ && v.smooth_;
@@ -186,8 +197,8 @@ class TaylorSeries {
   friend TaylorSeries operator+(double a, const TaylorSeries& u) { return u + T(a); }
   friend TaylorSeries operator-(const TaylorSeries& u, double a) { return u - T(a); }
   friend TaylorSeries operator-(double a, const TaylorSeries& u) { return T(a) - u; }
-  friend TaylorSeries operator*(const TaylorSeries& u, double a) { return u * T(a); }
-  friend TaylorSeries operator*(double a, const TaylorSeries& u) { return u * T(a); }
+  friend TaylorSeries operator*(const TaylorSeries& u, double a) { return a == 1.0 ? u : u * T(a); }  // 1*u = u exactly
+  friend TaylorSeries operator*(double a, const TaylorSeries& u) { return a == 1.0 ? u : u * T(a); }
   friend TaylorSeries operator/(const TaylorSeries& u, double a) { return u / T(a); }
   friend TaylorSeries operator/(double a, const TaylorSeries& u) { return T(a) / u; }
 

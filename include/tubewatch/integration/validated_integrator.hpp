@@ -90,6 +90,7 @@
 #include "tubewatch/core/error.hpp"
 #include "tubewatch/integration/affine_state.hpp"
 #include "tubewatch/integration/integrator_settings.hpp"
+#include "tubewatch/integration/quadratic_state.hpp"
 #include "tubewatch/integration/runge_kutta.hpp"
 #include "tubewatch/integration/state_arithmetic.hpp"
 #include "tubewatch/integration/taylor_series.hpp"
@@ -393,8 +394,10 @@ class ValidatedIntegrator {
       }
       for (std::size_t i = 0; i < n_; ++i) {
         const Interval e = hp * lte[i];
-        const Interval scale = Arith::range(a.end[i]);
-        const double tol = settings_.abs_tolerance + settings_.rel_tolerance * scale.mag();
+        // (the range is only needed for a relative tolerance: it is not free for every Num)
+        const double tol = settings_.rel_tolerance == 0.0
+                               ? settings_.abs_tolerance
+                               : settings_.abs_tolerance + settings_.rel_tolerance * Arith::range(a.end[i]).mag();
         // The deviation's second-order part is an over-estimate of the same order as a
         // local error: it is controlled by the same tolerance.
         const double w2 = has_disturbance_ ? dev2[i].diam() : 0.0;
