@@ -1,18 +1,46 @@
 // The closed-loop tube's incremental core (closed_loop_stepper.hpp; the method and
-// its proofs are in closed_loop_tube.hpp). Moved out of closed_loop_tube.cpp
-// unchanged except that branches are now merged in place (same order, same hulls).
+// its proofs are in closed_loop_tube.hpp).
+//
+// Two ticks compute the same sets. tick() is the general one: the PI law on
+// Intervals over the noisy box (and over both corners in the monotone case).
+// tick_monotone() is the affine, ki = 0, monotone case of tick() with only the
+// bounds that tick() keeps: next[i] = [lb f(x_lo), max(lb f(x_lo), ub f(x_hi))]
+// needs the lower bound of f over the lower corner and the upper bound over the
+// upper one, nothing else. Each of those bounds is produced by the very
+// operations (add_down, mul_up, ...) that Interval's operators apply to that
+// bound, in the same order, so the results are the same doubles: the helpers
+// below say, for each, which Interval expression they transcribe. The
+// regression test (tests/monitoring/test_closed_loop_regression.cpp) compares
+// every box with the pre-change implementation kept in the tests.
 #include "tubewatch/monitoring/closed_loop_stepper.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "tubewatch/core/error.hpp"
+#include "tubewatch/arithmetic/branchless_rounding.hpp"
 
 namespace tubewatch {
 namespace {
 
+// The rounding:: functions' results without their data-dependent branch
+// (branchless_rounding.hpp: the same doubles for every input).
+using branchless::add_down;
+using branchless::add_up;
+using branchless::mul_down;
+using branchless::mul_up;
+using branchless::sub_down;
+using branchless::sub_up;
+
+// The relative slack of the switching test for the controller's own double
+// rounding (closed_loop_tube.hpp).
+constexpr double kSwitchSlack = 1e-12;
+
 // Outward-rounded bounds of the squared Euclidean distance from the box (plus
-// the noise) to p: [min over the box, max over the box].
+// the noise) to p: [min over the box, max over the box]. Used by the switching
+// test when a bound is not finite (never in practice; the fast test below
+// assumes finite bounds).
 Interval squared_distance(const PositionBox& b, Vec3 p) {
   Interval lo(0.0), hi(0.0);
   for (std::size_t i = 0; i < 3; ++i) {
@@ -29,18 +57,145 @@ PositionBox with_noise(const PositionBox& b, double r) {
 
 std::array<Interval, 3> as_array(const PositionBox& b) { return {b[0], b[1], b[2]}; }
 
+bool finite_box(const PositionBox& b) noexcept {
+  return std::isfinite(b[0].lb()) && std::isfinite(b[0].ub()) && std::isfinite(b[1].lb()) &&
+         std::isfinite(b[1].ub()) && std::isfinite(b[2].lb()) && std::isfinite(b[2].ub());
+}
+
+bool finite_point(Vec3 p) noexcept { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
+
+// The lower bound of Interval [a, b] * [c, d] (non-empty operands), the same
+// case analysis and the same mul_down calls as operator* in interval.hpp.
+[[gnu::always_inline]] inline double product_lb(double a, double b, double c, double d) noexcept {
+  if ((a == 0.0 && b == 0.0) || (c == 0.0 && d == 0.0)) return 0.0;
+  if (a >= 0.0) {
+    if (c >= 0.0) return mul_down(a, c);
+    return mul_down(b, c);  // d <= 0 and c < 0 < d both give b * c
+  }
+  if (b <= 0.0) {
+    if (c >= 0.0) return mul_down(a, d);
+    if (d <= 0.0) return mul_down(b, d);
+    return mul_down(a, d);
+  }
+  if (c >= 0.0) return mul_down(a, d);
+  if (d <= 0.0) return mul_down(b, c);
+  return std::min(mul_down(a, d), mul_down(b, c));
+}
+
+// The upper bound of Interval [a, b] * [c, d], as operator* computes it.
+[[gnu::always_inline]] inline double product_ub(double a, double b, double c, double d) noexcept {
+  if ((a == 0.0 && b == 0.0) || (c == 0.0 && d == 0.0)) return 0.0;
+  if (a >= 0.0) {
+    if (c >= 0.0) return mul_up(b, d);
+    if (d <= 0.0) return mul_up(a, d);
+    return mul_up(b, d);
+  }
+  if (b <= 0.0) {
+    if (c >= 0.0) return mul_up(b, c);
+    return mul_up(a, c);  // d <= 0 and c < 0 < d both give a * c
+  }
+  if (c >= 0.0) return mul_up(b, d);
+  if (d <= 0.0) return mul_up(a, c);
+  return std::max(mul_up(a, c), mul_up(b, d));
+}
+
+// The saturated P command over the corner [x] +- r, as pi_step<Interval> with
+// ki = 0 computes it (pi_controller.hpp):
+//   corner = Interval(x).inflate(r)       = [sub_down(x, r), add_up(x, r)]
+//   e      = Interval(w) - corner         = [sub_down(w, corner.ub), sub_up(w, corner.lb)]
+//   kp * e = Interval(kp) * e             = [mul_down(kp, e.lb), mul_up(kp, e.ub)]
+//            (kp >= 0 finite: operator*'s case a = b = kp >= 0 takes mul_down(kp, c)
+//            and mul_up(kp, d) whatever the signs of e; kp = 0 or e = [0, 0] give
+//            [0, 0], and so do mul_down/mul_up, which return 0 for a zero factor)
+//   clamp  = min(max(u, [-s, -s]), [s, s]) = bound-wise std::max then std::min
+//            (tubewatch::max/min on non-empty intervals).
+// Each bound depends on one end of the corner only, so each is computed alone.
+// Preconditions: x, w, r, kp, s finite, r >= 0, kp >= 0, s > 0.
+struct Law {
+  double w, r, kp, s;
+  [[gnu::always_inline]] double clamp(double u) const noexcept { return std::min(std::max(u, -s), s); }
+  [[gnu::always_inline]] double lo(double x) const noexcept { return clamp(mul_down(kp, sub_down(w, add_up(x, r)))); }
+  [[gnu::always_inline]] double hi(double x) const noexcept { return clamp(mul_up(kp, sub_up(w, sub_down(x, r)))); }
+};
+
+// product_lb(alpha, u) with u the command over the corner at x. When alpha
+// does not straddle 0 one end of u suffices: for a >= 0 product_lb is
+// mul_down(a, c) if c >= 0 else mul_down(b, c) (its zero shortcut for
+// c = d = 0 gives 0, and so does mul_down(a, 0)); for b <= 0 it is
+// mul_down(b, d) if d <= 0 else mul_down(a, d) (c >= 0 with d <= 0 means
+// c = d = 0: 0 either way).
+[[gnu::always_inline]] inline double lower_product(double a, double b, const Law& law, double x) noexcept {
+  if (a == 0.0 && b == 0.0) return 0.0;
+  if (a >= 0.0) {
+    const double c = law.lo(x);
+    return c >= 0.0 ? mul_down(a, c) : mul_down(b, c);
+  }
+  if (b <= 0.0) {
+    const double d = law.hi(x);
+    return d <= 0.0 ? mul_down(b, d) : mul_down(a, d);
+  }
+  return product_lb(a, b, law.lo(x), law.hi(x));
+}
+
+// product_ub(alpha, u), likewise: for a >= 0 it is mul_up(b, d) if d > 0 else
+// mul_up(a, d) (d = 0 gives 0 both ways); for b <= 0 mul_up(b, c) if c >= 0
+// else mul_up(a, c).
+[[gnu::always_inline]] inline double upper_product(double a, double b, const Law& law, double x) noexcept {
+  if (a == 0.0 && b == 0.0) return 0.0;
+  if (a >= 0.0) {
+    const double d = law.hi(x);
+    return d > 0.0 ? mul_up(b, d) : mul_up(a, d);
+  }
+  if (b <= 0.0) {
+    const double c = law.lo(x);
+    return c >= 0.0 ? mul_up(b, c) : mul_up(a, c);
+  }
+  return product_ub(a, b, law.lo(x), law.hi(x));
+}
+
 }  // namespace
 
 ClosedLoopStepper::ClosedLoopStepper(const UncertainModel& model, const ClosedLoopRoute& route,
                                      double sensor_box_m, std::size_t max_branches)
     : model_(&model), route_(&route), sensor_r_(sensor_box_m), max_branches_(max_branches) {
   branches_.reserve(2 * max_branches + 2);
+  const PiSettings& pi = route.pi;
+  proportional_affine_ = model.is_affine() && pi.ki == 0.0 && std::isfinite(pi.kp) && pi.kp >= 0.0 &&
+                         std::isfinite(pi.saturation) && pi.saturation > 0.0 && std::isfinite(sensor_box_m) &&
+                         sensor_box_m >= 0.0;
+  if (proportional_affine_) {
+    const AffineVelocityModel& a = model.affine();
+    for (std::size_t i = 0; i < 3; ++i) {
+      for (std::size_t j = 0; j < 3; ++j) {
+        const Interval& c = a.alpha[i][j];
+        if (c.is_empty() || !std::isfinite(c.lb()) || !std::isfinite(c.ub())) proportional_affine_ = false;
+      }
+      if (a.beta[i].is_empty() || !std::isfinite(a.beta[i].lb()) || !std::isfinite(a.beta[i].ub())) {
+        proportional_affine_ = false;
+      }
+    }
+  }
+}
+
+void ClosedLoopStepper::thresholds(const TrackerState& tracker, double* possibly_below,
+                                   double* certainly_below) const {
+  const double margin = target_margin(route_->path, route_->pi, tracker);
+  const Interval m2 = sqr(Interval(margin));
+  *possibly_below = m2.ub() * (1.0 + kSwitchSlack);
+  *certainly_below = m2.lb() * (1.0 - kSwitchSlack);
+}
+
+void ClosedLoopStepper::set_tracker(Branch& br, const TrackerState& tracker) const {
+  br.tracker = tracker;
+  thresholds(tracker, &br.possibly_below, &br.certainly_below);
+  br.has_next = false;
 }
 
 void ClosedLoopStepper::reset(const OpenLoopPropagator& start, const PiState<Interval>& pi,
                               const TrackerState& tracker) {
   branches_.clear();
   branches_.push_back({start, start.position(), pi, tracker});
+  set_tracker(branches_.back(), tracker);
 }
 
 // One control tick for one branch: the command from the box, then the step.
@@ -112,22 +267,208 @@ PositionBox ClosedLoopStepper::tick(Branch& br, const Interval& dt) const {
   return over;
 }
 
+// tick()'s monotone test, the same Interval expression, once per period instead
+// of once per branch and tick; a plain double product decides it when it is far
+// from 1. Why that is the same decision: for finite d, m, kp >= 0,
+// V = (Interval(d) * m * kp).ub() = mul_up(mul_up(d, m), kp) (or 0 for a zero
+// factor), and mul_up(x, y) is RN(x y) or next_up(RN(x y)), so with
+// q = RN(RN(d m) kp): q <= 0.99 gives V <= 0.99 (1 + 2^-52)^4 < 1 (monotone), and
+// V >= d m kp >= q / (1 + 2^-53)^2, so q >= 1.01 gives V > 1 (not monotone);
+// subnormal products are far below 1 on the first side. In between, the
+// Interval expression itself is evaluated.
+bool ClosedLoopStepper::monotone_period(const Interval& dt) const {
+  if (!proportional_affine_) return false;
+  // tick_monotone's dt products assume [dt] non-empty, finite and >= 0.
+  if (!(dt.lb() >= 0.0 && dt.lb() <= dt.ub() && std::isfinite(dt.ub()))) return false;
+  const AffineVelocityModel& a = model_->affine();
+  const double kp = route_->pi.kp;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double m = a.alpha[i][i].mag();
+    const double q = dt.ub() * m * kp;
+    if (q <= 0.99) continue;
+    if (q >= 1.01) return false;
+    if ((Interval(dt.ub()) * m * kp).ub() > 1.0) return false;
+  }
+  return true;
+}
+
+// tick() when monotone_period(dt) holds and the branch is not finished, with
+// finite bounds and target. Transcription, per axis i, with x_lo, x_hi the
+// position bounds and u_lo, u_hi the corner commands (p_command):
+//   tick():  f_lo = Interval(x_lo) + dt * (alpha_ii * u_lo + beta_i + cross_i)
+//   here:    v_lo = add_down(add_down(product_lb(alpha_ii, u_lo), beta_i.lb), cross_i.lb)
+//            f_lo.lb = add_down(x_lo, lb(dt * [v_lo, .]))
+// operator+ gives the lower bound of a sum from the two lower bounds only
+// (add_down), so the upper bounds tick() also computes are never needed; and for
+// dt = [a, b] with a >= 0, operator*'s lower bound of dt * [c, d] is
+// mul_down(a, c) when c >= 0 and mul_down(b, c) when c < 0 (its zero shortcut
+// gives 0, as mul_down does with a zero factor), which needs c only. The upper
+// side is symmetric (add_up; mul_up(b, d) when d >= 0, mul_up(a, d) when d < 0).
+// cross_i: for a per-axis alpha, tick() adds Interval(0.0), which leaves every
+// value unchanged (x + 0 = x, up to the sign of a zero; no later operation here
+// depends on that sign), so it is left out; for a full alpha it is the same
+// Interval sum over the command box of the noisy position box.
+// The integral term is not updated: with ki = 0 pi_step<Interval> leaves it out
+// of the command, and no other code reads it.
+PositionBox ClosedLoopStepper::tick_monotone(Branch& br, const Interval& dt) const {
+  const AffineVelocityModel& a = model_->affine();
+  const PiSettings& pi = route_->pi;
+  const double r = sensor_r_, kp = pi.kp, s = pi.saturation;
+  const Vec3 w = br.tracker.target;
+  const double dt_lo = dt.lb(), dt_hi = dt.ub();
+
+  IntervalVector3 u_box{};
+  if (!a.diagonal) {
+    // The command over the whole noisy box, as tick()'s pi_step<Interval> (the
+    // integral term left out: ki = 0).
+    const Interval lo(-s), hi(s);
+    for (std::size_t j = 0; j < 3; ++j) {
+      const Interval e = Interval(w[static_cast<int>(j)]) - br.position[j].inflate(r);
+      u_box[j] = min(max(kp * e, lo), hi);
+    }
+  }
+
+  PositionBox next{};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double x_lo = br.position[i].lb(), x_hi = br.position[i].ub();
+    const Law law{w[static_cast<int>(i)], r, kp, s};
+    const Interval& alpha = a.alpha[i][i];
+    double v_lo = add_down(lower_product(alpha.lb(), alpha.ub(), law, x_lo), a.beta[i].lb());
+    double v_hi = add_up(upper_product(alpha.lb(), alpha.ub(), law, x_hi), a.beta[i].ub());
+    if (!a.diagonal) {
+      Interval cross(0.0);
+      for (std::size_t j = 0; j < 3; ++j) {
+        if (j != i) cross += a.alpha[i][j] * u_box[j];
+      }
+      v_lo = add_down(v_lo, cross.lb());
+      v_hi = add_up(v_hi, cross.ub());
+    }
+    const double step_lo = v_lo >= 0.0 ? mul_down(dt_lo, v_lo) : mul_down(dt_hi, v_lo);
+    const double step_hi = v_hi >= 0.0 ? mul_up(dt_hi, v_hi) : mul_up(dt_lo, v_hi);
+    const double f_lo = add_down(x_lo, step_lo);
+    const double f_hi = add_up(x_hi, step_hi);
+    next[i] = Interval(f_lo, std::max(f_lo, f_hi));
+  }
+  const PositionBox over = box_hull(br.position, next);
+  br.position = next;
+  return over;
+}
+
 // Way point switching before the command (WaypointTracker::update order):
 // certainly reached -> switch; possibly -> split; else stay.
+//
+// The squared distance's lower bound decides "possibly" and is computed alone
+// first (most ticks are far from the target); its upper bound only when the
+// branch may switch. Both are the bounds of squared_distance(with_noise(...)):
+// per axis d = [sub_down(x_lo, r), add_up(x_hi, r)] - Interval(p) =
+// [sub_down(., p), sub_up(., p)]; lo += sqr(Interval(mig d)) adds, by add_down,
+// 0 for mig = 0 and mul_down(mig, mig) otherwise; hi += sqr(Interval(mag d))
+// adds mul_up(mag, mag) by add_up; both start from 0 (Interval(0.0)). The
+// finite-bounds precondition keeps every Interval(.) there non-empty; without
+// it the Interval code itself runs.
 void ClosedLoopStepper::switch_waypoints() {
   const ClosedLoopRoute& route = *route_;
   const std::size_t n = branches_.size();
   for (std::size_t b = 0; b < n; ++b) {
-    if (branches_[b].tracker.finished) continue;
-    const double margin = target_margin(route.path, route.pi, branches_[b].tracker);
-    const Interval m2 = sqr(Interval(margin));
-    const Interval d2 = squared_distance(with_noise(branches_[b].position, sensor_r_), branches_[b].tracker.target);
-    const double slack = 1e-12;
-    const bool certainly = d2.ub() < m2.lb() * (1.0 - slack);
-    const bool possibly = d2.lb() < m2.ub() * (1.0 + slack);
+    Branch& br = branches_[b];
+    if (br.tracker.finished) continue;
+    const Vec3 p = br.tracker.target;
+    bool possibly = false, certainly = false;
+    if (finite_box(br.position) && finite_point(p) && std::isfinite(sensor_r_)) {
+      const double r = sensor_r_;
+      // The exact bounds (squared_distance's), each computed only when the
+      // estimate below cannot decide.
+      double d_lo[3], d_hi[3];
+      auto exact_ends = [&] {
+        for (std::size_t i = 0; i < 3; ++i) {
+          const double pi = p[static_cast<int>(i)];
+          d_lo[i] = sub_down(sub_down(br.position[i].lb(), r), pi);
+          d_hi[i] = sub_up(add_up(br.position[i].ub(), r), pi);
+        }
+      };
+      auto exact_lo = [&] {
+        double lo = 0.0;
+        for (std::size_t i = 0; i < 3; ++i) {
+          const double mig =
+              (d_lo[i] <= 0.0 && d_hi[i] >= 0.0) ? 0.0 : std::min(std::fabs(d_lo[i]), std::fabs(d_hi[i]));
+          lo = add_down(lo, mig == 0.0 ? 0.0 : mul_down(mig, mig));
+        }
+        return lo;
+      };
+      auto exact_hi = [&] {
+        // squared_distance returns Interval(lo, hi): empty (ub = -inf) if lo > hi,
+        // which outward rounding of a finite box cannot produce (mig <= mag).
+        double hi = 0.0;
+        for (std::size_t i = 0; i < 3; ++i) {
+          const double mag = std::max(std::fabs(d_lo[i]), std::fabs(d_hi[i]));
+          hi = add_up(hi, mul_up(mag, mag));
+        }
+        return hi;
+      };
+      // The estimate (round to nearest): g2 ~ sum mig^2, m2 ~ sum mag^2 of
+      // D_i = [x_lo - r - p_i, x_hi + r - p_i]. Why it decides the same as the
+      // exact bounds lo, hi when it is more than eps from a threshold: with
+      // K >= every |x|, |p_i|, r and u = 2^-53, each end of the estimated
+      // D_i is within 5.01 u K of the exact real one (two RN subtractions),
+      // and the directed ends d_lo, d_hi within 10.1 u K; mig and mag are
+      // 1-Lipschitz in the ends, the values are <= 3.01 K, so (squares and
+      // two sums, each rounding at most 2u relative) g2 and lo are both within
+      // 4e-14 K^2 (+ 1e-321 for subnormal steps) of G = the exact sum of mig^2,
+      // and m2 and hi within the same of H; besides lo <= G and hi >= H
+      // (every rounding in lo is downward, in hi upward, and [d_lo, d_hi]
+      // contains D_i). eps = 1e-12 K^2 + 1e-300 exceeds these errors and the
+      // rounding of g2 +- eps (<= 3.1e-15 K^2) by far, so g2 + eps < t gives
+      // lo < t, g2 - eps >= t gives lo >= t, and the same for m2 and hi.
+      // Otherwise (near a threshold, or K > 1e150 where K^2 could overflow)
+      // the exact bounds decide.
+      double K = r, g2 = 0.0, m2 = 0.0;
+      for (std::size_t i = 0; i < 3; ++i) {
+        const double a = br.position[i].lb(), b = br.position[i].ub(), pi = p[static_cast<int>(i)];
+        K = std::max({K, std::fabs(a), std::fabs(b), std::fabs(pi)});
+        const double t_lo = (a - r) - pi, t_hi = (b + r) - pi;  // t_lo <= t_hi: RN is monotone
+        const double g = (t_lo <= 0.0 && t_hi >= 0.0) ? 0.0 : std::min(std::fabs(t_lo), std::fabs(t_hi));
+        const double m = std::max(std::fabs(t_lo), std::fabs(t_hi));
+        g2 += g * g;
+        m2 += m * m;
+      }
+      const bool estimate = K <= 1e150;
+      const double eps = 1e-12 * K * K + 1e-300;
+      bool have_ends = false;
+      if (estimate && g2 + eps < br.possibly_below) {
+        possibly = true;
+      } else if (estimate && g2 - eps >= br.possibly_below) {
+        possibly = false;
+      } else {
+        exact_ends();
+        have_ends = true;
+        possibly = exact_lo() < br.possibly_below;
+      }
+      if (possibly) {
+        if (estimate && m2 - eps >= br.certainly_below) {
+          certainly = false;
+        } else if (estimate && m2 + eps < br.certainly_below) {
+          certainly = true;
+        } else {
+          if (!have_ends) exact_ends();
+          certainly = exact_hi() < br.certainly_below;
+        }
+      }
+    } else {
+      const Interval d2 = squared_distance(with_noise(br.position, sensor_r_), p);
+      certainly = d2.ub() < br.certainly_below;
+      possibly = d2.lb() < br.possibly_below;
+    }
     if (!possibly) continue;
-    Branch switched = branches_[b];
-    switched.tracker = tubewatch::advance(route.path, route.pi, branches_[b].tracker);
+    if (!br.has_next) {
+      br.next = tubewatch::advance(route.path, route.pi, br.tracker);
+      thresholds(br.next, &br.next_possibly_below, &br.next_certainly_below);
+      br.has_next = true;
+    }
+    Branch switched = br;
+    switched.tracker = br.next;
+    switched.possibly_below = br.next_possibly_below;
+    switched.certainly_below = br.next_certainly_below;
+    switched.has_next = false;
     switched.pi = PiState<Interval>{};
     if (certainly) {
       branches_[b] = switched;
@@ -138,24 +479,30 @@ void ClosedLoopStepper::switch_waypoints() {
 }
 
 // In place: the first branch of each tracker state keeps its position in the
-// order and absorbs (hull) every later branch with the same state.
+// order and absorbs (hull) every later branch with the same state. Equal tracker
+// states have equal switch thresholds (set_tracker is a function of the state).
 void ClosedLoopStepper::merge_equal_trackers() {
-  std::size_t kept = 0;
-  for (std::size_t i = 0; i < branches_.size(); ++i) {
-    std::size_t j = 0;
-    while (j < kept && !(branches_[j].tracker == branches_[i].tracker)) ++j;
-    if (j == kept) {
-      if (i != kept) branches_[kept] = branches_[i];
-      ++kept;
-      continue;
+  if (branches_.size() > 1) {
+    // The affine model's propagator is never stepped (its state is the start):
+    // only the lag model's needs merging.
+    const bool merge_prop = !model_->is_affine();
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < branches_.size(); ++i) {
+      std::size_t j = 0;
+      while (j < kept && !(branches_[j].tracker == branches_[i].tracker)) ++j;
+      if (j == kept) {
+        if (i != kept) branches_[kept] = branches_[i];
+        ++kept;
+        continue;
+      }
+      Branch& into = branches_[j];
+      const Branch& b = branches_[i];
+      into.position = box_hull(into.position, b.position);
+      if (merge_prop) into.prop.hull_with(b.prop);
+      for (std::size_t a = 0; a < 3; ++a) into.pi.integral[a] |= b.pi.integral[a];
     }
-    Branch& into = branches_[j];
-    const Branch& b = branches_[i];
-    into.position = box_hull(into.position, b.position);
-    into.prop.hull_with(b.prop);
-    for (std::size_t a = 0; a < 3; ++a) into.pi.integral[a] |= b.pi.integral[a];
+    branches_.erase(branches_.begin() + static_cast<std::ptrdiff_t>(kept), branches_.end());
   }
-  branches_.erase(branches_.begin() + static_cast<std::ptrdiff_t>(kept), branches_.end());
   if (branches_.size() > max_branches_) {
     throw ValidationError("closed loop: more than " + std::to_string(max_branches_) +
                           " way point branches in one tube; raise max_branches or shorten the horizon");
@@ -167,10 +514,12 @@ PositionBox ClosedLoopStepper::advance(const Interval& dt, bool allow_switch) {
     switch_waypoints();
     merge_equal_trackers();
   }
+  const bool monotone = monotone_period(dt);
   PositionBox over{};
   bool first = true;
   for (Branch& b : branches_) {
-    const PositionBox o = tick(b, dt);
+    const bool fast = monotone && !b.tracker.finished && finite_box(b.position) && finite_point(b.tracker.target);
+    const PositionBox o = fast ? tick_monotone(b, dt) : tick(b, dt);
     over = first ? o : box_hull(over, o);
     first = false;
   }

@@ -82,8 +82,11 @@ PiState<Interval> integral_before(const FlightLog& log, std::size_t s) {
   return st;
 }
 
+// One tube from sample s, with the horizon's stepper (reset here: one stepper
+// serves every tube, so that no tube allocates its branches).
 Tube closed_loop_tube(const FlightLog& log, const ObstacleSets& obstacles, const UncertainModel& model,
-                      const MonitorSettings& st, const Route& route, std::size_t s, double h) {
+                      const MonitorSettings& st, const Route& route, ClosedLoopStepper& stepper,
+                      const std::vector<PositionBox>& measured, std::size_t s, double h) {
   Tube tube;
   tube.start_sample = s;
   tube.end_sample = tube_end(log, s, h, st.variant, &tube.truncated);
@@ -95,14 +98,16 @@ Tube closed_loop_tube(const FlightLog& log, const ObstacleSets& obstacles, const
 
   IntervalVector3 v0{};
   if (model.is_lag()) v0 = lag_initial_velocity(log, s, st.sensor_box_m, model.lag());
-  ClosedLoopStepper stepper(model, route, st.sensor_box_m, st.closed_loop.max_branches);
-  stepper.reset(OpenLoopPropagator(model, tube.start_box, v0), integral_before(log, s),
-                closed_loop_tracker_at(route, log, s));
+  // With ki = 0 the integral never enters the law (pi_controller.hpp leaves the
+  // term out), so its value at the start is not needed.
+  const PiState<Interval> integral = route.pi.ki == 0.0 ? PiState<Interval>{} : integral_before(log, s);
+  stepper.reset(OpenLoopPropagator(model, tube.start_box, v0), integral, closed_loop_tracker_at(route, log, s));
+  tube.comparisons.reserve(tube.end_sample - s);
+  if (st.keep_steps) tube.steps.reserve(tube.end_sample - s);
 
   auto compare = [&](std::size_t j, const PositionBox& box) {
-    const FlightSample& m = log.samples[j];
-    const PositionBox mb = box_around(m.position, st.sensor_box_m);
-    tube.comparisons.push_back({j, m.t, boxes_meet(mb, box), box_inside(mb, box), largest_side(box)});
+    const PositionBox& mb = measured[j];
+    tube.comparisons.push_back({j, log.samples[j].t, boxes_meet(mb, box), box_inside(mb, box), largest_side(box)});
   };
 
   const double period = st.closed_loop.control_rate_hz > 0.0 ? 1.0 / st.closed_loop.control_rate_hz : 0.0;
@@ -149,9 +154,16 @@ std::vector<Tube> closed_loop_tubes(const FlightLog& log, const ObstacleSets& ob
                                     const MonitorSettings& settings, double horizon_s) {
   const Route route = closed_loop_route(log, settings);
   validate(route.pi);
+  ClosedLoopStepper stepper(model, route, settings.sensor_box_m, settings.closed_loop.max_branches);
+  // Each measurement box is compared with ~h * rate tubes: made once.
+  std::vector<PositionBox> measured;
+  measured.reserve(log.samples.size());
+  for (const FlightSample& m : log.samples) measured.push_back(box_around(m.position, settings.sensor_box_m));
+  const std::vector<std::size_t> starts = tube_starts(log, horizon_s, settings);
   std::vector<Tube> tubes;
-  for (const std::size_t s : tube_starts(log, horizon_s, settings)) {
-    tubes.push_back(closed_loop_tube(log, obstacles, model, settings, route, s, horizon_s));
+  tubes.reserve(starts.size());
+  for (const std::size_t s : starts) {
+    tubes.push_back(closed_loop_tube(log, obstacles, model, settings, route, stepper, measured, s, horizon_s));
   }
   return tubes;
 }

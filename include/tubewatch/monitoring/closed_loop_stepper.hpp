@@ -19,7 +19,27 @@
 //
 // Allocation: after reserve() (done by the constructor for 2 * max_branches, the
 // most a switch can create from max_branches) advance() allocates nothing: the
-// branches are merged in place.
+// branches are merged in place. A stepper is meant to be reused: reset() starts a
+// new tube without allocating.
+//
+// Speed (issue 5: 2393 tubes of 1 s in < 0.25 s). The affine model with ki = 0
+// and the monotone condition of closed_loop_tube.hpp is the common case; its
+// tick (tick_monotone) computes only the bounds the result uses: the lower
+// bound of the lower corner's image and the upper bound of the upper corner's,
+// each by the same sequence of outward-rounded operations as the Interval
+// expression it replaces (so the boxes are the same doubles, proved operation
+// by operation in closed_loop_stepper.cpp and checked against the pre-change
+// implementation by tests/monitoring/test_closed_loop_regression.cpp). With
+// ki = 0 the integral term never enters the command (pi_controller.hpp leaves it
+// out), so that path does not carry it. The switching test decides "possibly"
+// and "certainly" from a round-to-nearest estimate of the squared distance when
+// it is far (by a proved error bound) from the thresholds, and from the exact
+// outward-rounded bounds otherwise; the state a switch leads to is computed
+// once per branch. The rounding steps have no data-dependent branch
+// (branchless_rounding.hpp), and the two hot functions are compiled twice,
+// with and without FMA (chosen at load time). Every other case (lag model,
+// ki > 0, the non-monotone tick, a finished branch, non-finite bounds) runs the
+// general tick, the original code.
 #include <cstddef>
 #include <vector>
 
@@ -33,6 +53,13 @@
 #include "tubewatch/monitoring/open_loop_tube.hpp"
 #include "tubewatch/monitoring/position_box.hpp"
 #include "tubewatch/monitoring/uncertain_model.hpp"
+
+// GCC function multi-versioning exists for x86-64 only; elsewhere one build.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define TUBEWATCH_FMA_CLONES [[gnu::target_clones("fma", "default")]]
+#else
+#define TUBEWATCH_FMA_CLONES
+#endif
 
 namespace tubewatch {
 
@@ -54,7 +81,8 @@ TrackerState closed_loop_tracker_at(const ClosedLoopRoute& route, const FlightLo
 
 class ClosedLoopStepper {
  public:
-  /// `model` and `route` must outlive the stepper (they are held by reference).
+  /// `model` and `route` must outlive the stepper (they are held by reference)
+  /// and must not change while it is used (it reads its fixed settings once).
   /// sensor_box_m: the half-width of the measurement noise the controller sees.
   /// max_branches: more distinct tracker states after a merge is a ValidationError.
   ClosedLoopStepper(const UncertainModel& model, const ClosedLoopRoute& route, double sensor_box_m,
@@ -80,19 +108,43 @@ class ClosedLoopStepper {
 
  private:
   struct Branch {
-    OpenLoopPropagator prop;  // the lag model's state, or the affine position
+    OpenLoopPropagator prop;  // the lag model's state (unused for the affine model)
     PositionBox position;
-    PiState<Interval> pi;
+    PiState<Interval> pi;     // not carried by tick_monotone (ki = 0: never used)
     TrackerState tracker;
+    // The switch thresholds of `tracker` (set_tracker): a squared distance below
+    // possibly_below may reach the target, one below certainly_below does.
+    double possibly_below = 0.0;
+    double certainly_below = 0.0;
+    // The state a switch leads to, with its thresholds, once computed
+    // (has_next): advance() is a function of the state, and a branch near its
+    // target asks for it at every tick.
+    bool has_next = false;
+    TrackerState next{};
+    double next_possibly_below = 0.0;
+    double next_certainly_below = 0.0;
   };
+  void set_tracker(Branch& br, const TrackerState& tracker) const;
+  void thresholds(const TrackerState& tracker, double* possibly_below, double* certainly_below) const;
+  /// The general tick: the command box from the PI law on the noisy box, held.
   PositionBox tick(Branch& br, const Interval& dt) const;
-  void switch_waypoints();
+  /// The monotone affine tick with ki = 0 (preconditions in the .cpp). Compiled
+  /// twice, for CPUs with and without the FMA instruction, chosen at load time
+  /// (GCC function multi-versioning): std::fma, which decides the side of every
+  /// product's rounding error, is then one instruction instead of a call into
+  /// libm. Both give the same doubles (fma is correctly rounded either way).
+  TUBEWATCH_FMA_CLONES PositionBox tick_monotone(Branch& br, const Interval& dt) const;
+  /// True when tick_monotone applies to this period (all branches alike).
+  bool monotone_period(const Interval& dt) const;
+  TUBEWATCH_FMA_CLONES void switch_waypoints();
   void merge_equal_trackers();
 
   const UncertainModel* model_;
   const ClosedLoopRoute* route_;
   double sensor_r_;
   std::size_t max_branches_;
+  /// Affine model, ki = 0, finite settings: tick_monotone may be used.
+  bool proportional_affine_ = false;
   std::vector<Branch> branches_;
 };
 
