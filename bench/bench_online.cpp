@@ -6,7 +6,11 @@
 // over every update of every iteration. Target: p99 < 100 us (the sensor period is
 // 10.5 ms).
 //
-//   build-h9/tubewatch_bench --benchmark_filter=OnlineUpdate
+// Cases OnlineUpdateLag/1 and /3: the same with the lag model identified on that
+// flight (examples/models/tello-u2is-lag.yaml, sensor box 4 mm, build budget 96: the
+// setting of tests/monitoring/test_online_replay.cpp, which has no false alarm at 1 s).
+//
+//   build-o1/tubewatch_bench --benchmark_filter=OnlineUpdate
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -17,6 +21,7 @@
 #include <time.h>
 
 #include "tubewatch/io/flight_log_csv.hpp"
+#include "tubewatch/io/model_file.hpp"
 #include "tubewatch/monitoring/closed_loop_stepper.hpp"
 #include "tubewatch/monitoring/online_monitor.hpp"
 #include "tubewatch/scene/default_scene.hpp"
@@ -42,17 +47,15 @@ const FlightLog* online_bench_log() {
   return log;
 }
 
-void BM_OnlineUpdate(benchmark::State& state) {
+void replay_online(benchmark::State& state, const UncertainModel& model, OnlineMonitorSettings st) {
   const FlightLog* log = online_bench_log();
   if (log == nullptr) {
     state.SkipWithError("../shared/data/tello-u2is/command.txt not found (set TUBEWATCH_SHARED_DIR)");
     return;
   }
   const Scene scene = u2is_paper_scene();
-  const UncertainModel model = paper_model();
   const ClosedLoopRoute route = closed_loop_route(*log, MonitorSettings{});
   const std::vector<OnlineMeasurement> inputs = online_inputs(*log, route);
-  OnlineMonitorSettings st;
   st.horizon_s = static_cast<double>(state.range(0));
   st.control_period_s = (log->samples.back().t - log->samples.front().t) / static_cast<double>(log->samples.size() - 1);
   std::vector<double> us, wall;
@@ -87,6 +90,17 @@ void BM_OnlineUpdate(benchmark::State& state) {
   state.counters["alarms"] = static_cast<double>(alarms);
 }
 
+void BM_OnlineUpdate(benchmark::State& state) { replay_online(state, paper_model(), OnlineMonitorSettings{}); }
+
+void BM_OnlineUpdateLag(benchmark::State& state) {
+  const std::filesystem::path p = std::filesystem::path(TUBEWATCH_SOURCE_DIR) / "examples/models/tello-u2is-lag.yaml";
+  OnlineMonitorSettings st;
+  st.sensor_box_m = 0.004;
+  st.build_budget = 96;
+  replay_online(state, load_model(p), st);
+}
+
 BENCHMARK(BM_OnlineUpdate)->Name("OnlineUpdate")->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OnlineUpdateLag)->Name("OnlineUpdateLag")->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -2,6 +2,7 @@
 // c_sub = 1 in open loop over a horizon (monitoring/identify.hpp), written as a
 // model file, with its scores on flights not used to identify it.
 // Thin: parses options, loads logs, calls identify_model and open_loop_scores.
+#include <chrono>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -76,7 +77,10 @@ void run_identify(const IdentifyOptions& o) {
   }
   for (const std::string& f : o.validate) held_out.push_back(read_flight_log(f));
 
+  const auto started = std::chrono::steady_clock::now();
   const Identification id = identify_model(train, st);
+  // Wall time of the identification itself (search and guaranteed check), s.
+  const double runtime_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   UncertainModel model = id.model;
   model.name = "identified";
   save_model(model, o.out);
@@ -101,6 +105,7 @@ void run_identify(const IdentifyOptions& o) {
     j["tubes"] = id.tubes;
     j["comparisons"] = id.comparisons;
     j["verified_c_sub_1"] = id.verified;
+    j["runtime_s"] = runtime_s;
     j["axes"] = nlohmann::json::array();
     for (std::size_t i = 0; i < 3; ++i) {
       const AxisIdentification& a = id.axes[i];
@@ -142,7 +147,8 @@ void run_identify(const IdentifyOptions& o) {
     std::cout << "  mean width " << std::setprecision(4) << a.mean_width_m << " m"
               << (a.at_search_bound ? "  (at the search range's edge)" : "") << '\n';
   }
-  std::cout << "c_sub = 1 proved on the training data; model written to " << o.out << '\n';
+  std::cout << "c_sub = 1 proved on the training data (" << std::setprecision(3) << runtime_s
+            << " s); model written to " << o.out << '\n';
   auto row = [](const char* what, const PooledScores& s) {
     std::cout << "  " << std::left << std::setw(28) << what << std::right << std::fixed
               << std::setprecision(3) << " c_cap " << s.c_cap << "  c_sub " << s.c_sub

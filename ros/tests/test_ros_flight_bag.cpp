@@ -288,6 +288,8 @@ TEST(FlightBagCli, AuthorsFlightFromBagIdentifiesTheSameModelAsTheCsv) {
   EXPECT_GT(a["comparisons"].get<double>(), 0.0);
   a.erase("out");  // the model file paths differ on purpose (compared below)
   b.erase("out");
+  a.erase("runtime_s");  // a measurement, not a result
+  b.erase("runtime_s");
   EXPECT_EQ(a, b) << "CSV:\n" << a.dump(1) << "\nbag:\n" << b.dump(1);
   const auto slurp = [](const std::filesystem::path& p) {
     std::ifstream in(p);

@@ -301,49 +301,79 @@ Identification identify_affine(const std::vector<FlightLog>& logs, const Identif
 }
 
 // ---------------------------------------------------------------------------
-// Lag model: compass search with the monitor's own propagation.
+// Lag model: a per-axis search with the monitor's own per-axis arithmetic
+// (lag_axis_step, lag_axis_velocity_enclosure), ended by the monitor's check.
 // ---------------------------------------------------------------------------
-struct LagCandidate {
+
+// What the lag search needs of one log, independent of the model: its windows and,
+// for each window start, the recent past the initial velocity is enclosed from.
+struct LagLogData {
+  const FlightLog* log = nullptr;
+  std::vector<std::pair<std::size_t, std::size_t>> windows;
+  std::vector<VelocityHistory> history;  // one per window, ending at its start sample
+  std::vector<Interval> dt;               // step j: t_{j+1} - t_j, outward-rounded
+  // Step j's lag coefficients for the [tau] being tried (lag_step_coefficients):
+  // set by LagAxisProblem::set_tau, reused by every feasibility test at that [tau].
+  mutable std::vector<LagStepCoefficients> coefficients;
+};
+
+std::vector<LagLogData> lag_log_data(const std::vector<FlightLog>& logs, const IdentifySettings& st) {
+  std::vector<LagLogData> out;
+  for (const FlightLog& log : logs) {
+    LagLogData d;
+    d.log = &log;
+    d.windows = open_loop_windows(log, st.horizon_s, st.stride);
+    d.history.resize(d.windows.size());
+    for (std::size_t j = 0; j + 1 < log.samples.size(); ++j) {
+      d.dt.push_back(Interval(log.samples[j + 1].t) - Interval(log.samples[j].t));
+    }
+    d.coefficients.resize(d.dt.size());
+    for (std::size_t w = 0; w < d.windows.size(); ++w) {
+      const std::size_t s = d.windows[w].first;
+      const std::size_t first = s >= VelocityHistory::kCapacity - 1 ? s - (VelocityHistory::kCapacity - 1) : 0;
+      for (std::size_t j = first; j <= s; ++j) {
+        const FlightSample& f = log.samples[j];
+        d.history[w].push(f.t, {f.position.x, f.position.y, f.position.z},
+                          {Interval(f.command.x), Interval(f.command.y), Interval(f.command.z)});
+      }
+    }
+    out.push_back(std::move(d));
+  }
+  return out;
+}
+
+struct LagAxisModel {
   Interval k, tau, beta;
 };
 
 class LagAxisProblem {
  public:
-  LagAxisProblem(const std::vector<FlightLog>& logs, const IdentifySettings& st, std::size_t axis)
-      : logs_(logs), st_(st), axis_(axis) {
-    for (const FlightLog& l : logs) windows_.push_back(open_loop_windows(l, st.horizon_s, st.stride));
+  LagAxisProblem(const std::vector<LagLogData>& data, const IdentifySettings& st, std::size_t axis)
+      : data_(data), st_(st), axis_(axis) {
+    for (const LagLogData& d : data_) {
+      for (const FlightSample& f : d.log->samples) u_max_ = std::max(u_max_, std::fabs(f.command[static_cast<int>(axis)]));
+    }
   }
 
-  // Every comparison's measurement box inside the tube on this axis (the
-  // monitor's outward-rounded boxes). *mean_width receives the mean width.
-  bool feasible(const LagCandidate& c, double* mean_width = nullptr) const {
-    UncertainModel m;
-    LagVelocityModel lag;
-    for (std::size_t i = 0; i < 3; ++i) {
-      lag.k[i] = c.k;
-      lag.tau[i] = c.tau;
-      lag.beta_v[i] = c.beta;
-      lag.v_max[i] = st_.v_max;
+  // Every comparison's measurement box inside the tube on this axis, computed as
+  // the monitor computes it (same functions, same outward-rounded operations).
+  // *mean_width receives the mean width of the compared boxes on this axis.
+  // Needs set_tau(c.tau) first. The window that failed last is tried first: most
+  // infeasible candidates of a bisection fail there, so they cost one window.
+  bool feasible(const LagAxisModel& c, double* mean_width = nullptr) const {
+    ++evaluations;
+    if (mean_width == nullptr && last_failed_log_ < data_.size() &&
+        !window_inside(c, data_[last_failed_log_], last_failed_window_, nullptr, nullptr)) {
+      return false;
     }
-    m.dynamics = lag;
-    m.variation = st_.variation;
     double width = 0.0;
     std::size_t count = 0;
-    const double r = st_.sensor_box_m;
-    for (std::size_t li = 0; li < logs_.size(); ++li) {
-      const FlightLog& log = logs_[li];
-      for (const auto& [s, e] : windows_[li]) {
-        const IntervalVector3 v0 = lag_initial_velocity(log, s, r, m.lag());
-        OpenLoopPropagator prop(m, box_around(log.samples[s].position, r), v0);
-        for (std::size_t j = s; j < e; ++j) {
-          const Interval dt = Interval(log.samples[j + 1].t) - Interval(log.samples[j].t);
-          const Vec3& u = log.samples[j].command;
-          prop.step(dt, std::array<double, 3>{u.x, u.y, u.z});
-          const Interval box = prop.position()[axis_];
-          const Interval meas = box_around(log.samples[j + 1].position, r)[axis_];
-          if (!meas.is_subset(box)) return false;
-          width += box.diam();
-          ++count;
+    for (std::size_t li = 0; li < data_.size(); ++li) {
+      for (std::size_t wi = 0; wi < data_[li].windows.size(); ++wi) {
+        if (!window_inside(c, data_[li], wi, &width, &count)) {
+          last_failed_log_ = li;
+          last_failed_window_ = wi;
+          return false;
         }
       }
     }
@@ -351,84 +381,143 @@ class LagAxisProblem {
     return true;
   }
 
-  // The tightest [beta_v] (to 1e-5 m/s^2) for fixed [k], [tau], by bisections
-  // (feasibility is monotone under widening [beta_v]: the monitor's enclosures,
-  // including the initial velocity's a priori acceleration bound, are inclusion
-  // monotone). First the symmetric [-w, w], then each bound inside it; +inf cost
-  // when even [-kBig, kBig] fails.
-  double cost(Interval k, Interval tau, Interval* beta) const {
-    constexpr double kBig = 50.0;
-    LagCandidate c{k, tau, Interval(-kBig, kBig)};
-    if (!feasible(c)) return rounding::kInf;
-    double w_bad = 0.0, w_ok = kBig;
-    c.beta = Interval(0.0);
-    if (feasible(c)) w_ok = 0.0;
-    while (w_ok - w_bad > 1e-5) {
+  // One window's tube on this axis, computed as the monitor computes it (same
+  // functions, same outward-rounded operations): every compared measurement box
+  // inside? Adds the compared boxes' widths and count when given.
+  bool window_inside(const LagAxisModel& c, const LagLogData& d, std::size_t wi, double* width,
+                     std::size_t* count) const {
+    const double r = st_.sensor_box_m;
+    const int ax = static_cast<int>(axis_);
+    const FlightLog& log = *d.log;
+    const auto [s, e] = d.windows[wi];
+    Interval v = lag_axis_velocity_enclosure(d.history[wi], axis_, r, c.k, c.tau, c.beta, v_max(c),
+                                             kVelocityIterations, nullptr);
+    Interval w = Interval(log.samples[s].position[ax]).inflate(r);
+    for (std::size_t j = s; j < e; ++j) {
+      lag_axis_advance(d.dt[j], d.coefficients[j], c.k * Interval(log.samples[j].command[ax]), c.tau, c.beta, w, v);
+      const Interval meas = Interval(log.samples[j + 1].position[ax]).inflate(r);
+      if (!meas.is_subset(w)) return false;
+      if (width != nullptr) *width += w.diam();
+      if (count != nullptr) ++*count;
+    }
+    return true;
+  }
+
+  // The tightest [beta_v] for fixed [k], [tau] (to 0.3 % of its magnitude), by
+  // bisections: feasibility is monotone under widening [beta_v] (every enclosure
+  // used, including the velocity contractor's acceleration bound, is inclusion
+  // monotone). First the symmetric [-w, w] (w found by doubling, then bisected),
+  // then the lower bound with the upper one at w, then the upper bound with that
+  // lower one; the result is feasible (the last bisection tests both bounds).
+  // Returns the mean width, +inf when even [-kBig, kBig] fails.
+  double cost(const Interval& k, const Interval& tau, Interval* beta) const {
+    set_tau(tau);
+    constexpr double kBig = 64.0;
+    LagAxisModel c{k, tau, Interval(0.0)};
+    double w_bad = 0.0, w_ok = 0.0;
+    if (!feasible(c)) {
+      double w = 0.01;
+      for (;; w *= 2) {
+        c.beta = Interval(-w, w);
+        if (feasible(c)) break;
+        w_bad = w;
+        if (w > kBig) return rounding::kInf;
+      }
+      w_ok = w;
+    }
+    const double tol = 3e-3 * w_ok + 1e-6;
+    while (w_ok - w_bad > tol) {
       const double mid = 0.5 * (w_ok + w_bad);
       c.beta = Interval(-mid, mid);
       (feasible(c) ? w_ok : w_bad) = mid;
     }
-    double lo_ok = -w_ok, lo_bad = w_ok;  // largest feasible lower bound
-    while (lo_bad - lo_ok > 1e-5) {
+    double lo_ok = -w_ok, lo_bad = w_ok;  // the largest feasible lower bound
+    while (lo_bad - lo_ok > tol) {
       const double mid = 0.5 * (lo_ok + lo_bad);
       c.beta = Interval(mid, w_ok);
       (feasible(c) ? lo_ok : lo_bad) = mid;
     }
-    double hi_ok = w_ok, hi_bad = lo_ok;  // smallest feasible upper bound
-    while (hi_ok - hi_bad > 1e-5) {
+    double hi_ok = w_ok, hi_bad = lo_ok;  // the smallest feasible upper bound
+    while (hi_ok - hi_bad > tol) {
       const double mid = 0.5 * (hi_ok + hi_bad);
       c.beta = Interval(lo_ok, mid);
       (feasible(c) ? hi_ok : hi_bad) = mid;
     }
     c.beta = Interval(lo_ok, hi_ok);
-    double w = 0.0;
-    if (!feasible(c, &w)) return rounding::kInf;  // cannot happen: kept for safety of the result
+    double width = 0.0;
+    if (!feasible(c, &width)) return rounding::kInf;  // cannot happen (tested above); kept for safety
     *beta = c.beta;
-    return w;
+    return width;
   }
 
+  // The a priori speed bound the candidate is written with: the model's invariant
+  // bound (identify.hpp) when v_max_invariant, else st.v_max. Monotone in [beta_v].
+  double v_max(const LagAxisModel& c) const {
+    if (!st_.v_max_invariant) return st_.v_max;
+    const double m = (Interval(c.k.mag()) * u_max_ + Interval(c.tau.ub()) * c.beta.mag()).ub();
+    return m > 0.0 ? std::min(st_.v_max, m) : st_.v_max;
+  }
+
+  // The step coefficients of every log for this [tau] (the only exp evaluations).
+  void set_tau(const Interval& tau) const {
+    for (const LagLogData& d : data_) {
+      for (std::size_t j = 0; j < d.dt.size(); ++j) d.coefficients[j] = lag_step_coefficients(d.dt[j], tau);
+    }
+  }
+
+  static constexpr int kVelocityIterations = 4;  // lag_initial_velocity's default
+  mutable std::size_t evaluations = 0;
+  mutable std::size_t last_failed_log_ = static_cast<std::size_t>(-1), last_failed_window_ = 0;
+
  private:
-  const std::vector<FlightLog>& logs_;
+  const std::vector<LagLogData>& data_;
   const IdentifySettings& st_;
   std::size_t axis_;
-  std::vector<std::vector<std::pair<std::size_t, std::size_t>>> windows_;
+  double u_max_ = 0.0;  // the logs' largest |command| on this axis
 };
 
 Identification identify_lag(const std::vector<FlightLog>& logs, const IdentifySettings& st) {
   Identification out;
   out.logs = logs.size();
-  for (const FlightLog& l : logs) out.tubes += open_loop_windows(l, st.horizon_s, st.stride).size();
+  const std::vector<LagLogData> data = lag_log_data(logs, st);
+  for (const LagLogData& d : data) out.tubes += d.windows.size();
   LagVelocityModel lag;
   for (std::size_t i = 0; i < 3; ++i) {
-    const LagAxisProblem prob(logs, st, i);
-    // x = (k centre, k radius, tau centre, tau radius): compass moves then shift
-    // an interval as well as widen or narrow it. Kept inside the ranges.
-    auto k_of = [](const std::array<double, 4>& y) { return Interval(y[0] - y[1], y[0] + y[1]); };
-    auto tau_of = [](const std::array<double, 4>& y) { return Interval(y[2] - y[3], y[2] + y[3]); };
-    std::array<double, 4> x{(st.k_min + st.k_max) / 2, 0.0, (st.tau_min + st.tau_max) / 4, 0.0};
-    std::array<double, 4> step{(st.k_max - st.k_min) / 4, (st.k_max - st.k_min) / 8,
-                               (st.tau_max - st.tau_min) / 8, (st.tau_max - st.tau_min) / 16};
-    auto valid = [&](const std::array<double, 4>& y) {
+    const LagAxisProblem prob(data, st, i);
+    // y = (k centre, k radius, tau centre, tau radius), kept inside the ranges.
+    using Point = std::array<double, 4>;
+    auto k_of = [](const Point& y) { return Interval(y[0] - y[1], y[0] + y[1]); };
+    auto tau_of = [](const Point& y) { return Interval(y[2] - y[3], y[2] + y[3]); };
+    auto valid = [&](const Point& y) {
       return y[1] >= 0.0 && y[3] >= 0.0 && st.k_min <= y[0] - y[1] && y[0] + y[1] <= st.k_max &&
              st.tau_min <= y[2] - y[3] && y[2] + y[3] <= st.tau_max;
     };
+    // A coarse scan of point models (k and tau exact) over the ranges, then a
+    // compass search from the best one, which may also widen [k] and [tau].
+    Point x{};
     Interval beta, best_beta;
-    double best = prob.cost(k_of(x), tau_of(x), &best_beta);
-    // Without a feasible start, widen the start to the whole ranges.
-    if (!std::isfinite(best)) {
-      x = {(st.k_min + st.k_max) / 2, (st.k_max - st.k_min) / 2, (st.tau_min + st.tau_max) / 2,
-           (st.tau_max - st.tau_min) / 2};
-      best = prob.cost(k_of(x), tau_of(x), &best_beta);
-      if (!std::isfinite(best)) {
-        throw ValidationError("identify: no lag model in the search ranges gives c_sub = 1 on axis " +
-                              std::to_string(i) + " (widen the k/tau ranges or v_max)");
+    double best = rounding::kInf;
+    constexpr int kScan = 6;
+    for (int a = 0; a < kScan; ++a) {
+      for (int b = 0; b < kScan; ++b) {
+        const double kc = st.k_min + (st.k_max - st.k_min) * (a + 0.5) / kScan * 0.5;  // the lower half of the range
+        const double tc = st.tau_min * std::pow(st.tau_max / st.tau_min, (b + 0.5) / kScan);  // log spaced
+        const Point y{kc, 0.0, tc, 0.0};
+        if (!valid(y)) continue;
+        const double v = prob.cost(k_of(y), tau_of(y), &beta);
+        if (v < best) best = v, best_beta = beta, x = y;
       }
     }
+    if (!std::isfinite(best)) {
+      throw ValidationError("identify: no lag model in the search ranges gives c_sub = 1 on axis " +
+                            std::to_string(i) + " (widen the k/tau ranges or v_max)");
+    }
+    Point step{(st.k_max - st.k_min) / (4 * kScan), (st.k_max - st.k_min) / (16 * kScan), x[2] / 4, x[2] / 16};
     for (int refinement = 0; refinement < st.lag_refinements;) {
       bool improved = false;
       for (std::size_t c = 0; c < 4 && !improved; ++c) {
         for (const double sign : {-1.0, 1.0}) {
-          std::array<double, 4> y = x;
+          Point y = x;
           y[c] += sign * step[c];
           if (!valid(y)) continue;
           const double v = prob.cost(k_of(y), tau_of(y), &beta);
@@ -446,40 +535,29 @@ Identification identify_lag(const std::vector<FlightLog>& logs, const IdentifySe
         ++refinement;
       }
     }
-    const Interval kx = k_of(x), tx = tau_of(x);
-    x = {kx.lb(), kx.ub(), tx.lb(), tx.ub()};
-    lag.k[i] = Interval(x[0], x[1]);
-    lag.tau[i] = Interval(x[2], x[3]);
+    lag.k[i] = k_of(x);
+    lag.tau[i] = tau_of(x);
     lag.beta_v[i] = best_beta;
-    lag.v_max[i] = st.v_max;
+    lag.v_max[i] = prob.v_max({lag.k[i], lag.tau[i], best_beta});
     out.axes[i].alpha = lag.k[i];
     out.axes[i].tau = lag.tau[i];
     out.axes[i].beta = best_beta;
     out.axes[i].mean_width_m = best;
     const double tk = 1e-9 + (st.k_max - st.k_min) * 1e-6, tt = 1e-9 + (st.tau_max - st.tau_min) * 1e-6;
-    out.axes[i].at_search_bound = x[0] <= st.k_min + tk || x[1] >= st.k_max - tk ||
-                                  x[2] <= st.tau_min + tt || x[3] >= st.tau_max - tt;
+    out.axes[i].at_search_bound = lag.k[i].lb() <= st.k_min + tk || lag.k[i].ub() >= st.k_max - tk ||
+                                  lag.tau[i].lb() <= st.tau_min + tt || lag.tau[i].ub() >= st.tau_max - tt;
   }
   out.model.name = "identified";
-  out.model.dynamics = lag;
   out.model.variation = st.variation;
-  // The final check with the complete model, all axes at once, with the monitor's propagation.
-  for (std::size_t li = 0; li < logs.size(); ++li) {
-    const FlightLog& log = logs[li];
-    for (const auto& [s, e] : open_loop_windows(log, st.horizon_s, st.stride)) {
-      const IntervalVector3 v0 = lag_initial_velocity(log, s, st.sensor_box_m, out.model.lag());
-      OpenLoopPropagator prop(out.model, box_around(log.samples[s].position, st.sensor_box_m), v0);
-      for (std::size_t j = s; j < e; ++j) {
-        const Interval dt = Interval(log.samples[j + 1].t) - Interval(log.samples[j].t);
-        const Vec3& u = log.samples[j].command;
-        prop.step(dt, std::array<double, 3>{u.x, u.y, u.z});
-        ++out.comparisons;
-        if (!box_inside(box_around(log.samples[j + 1].position, st.sensor_box_m), prop.position())) {
-          throw ValidationError("identify: the identified lag model does not give c_sub = 1 (sample " +
-                                std::to_string(j + 1) + " of " + log.source + ")");
-        }
-      }
-    }
+  out.model.dynamics = lag;
+  // The guaranteed check: the monitor itself (monitor_horizon, its outward-rounded
+  // open-loop tubes, all axes at once) must report c_sub = 1 on every log.
+  const PooledScores check = open_loop_scores(logs, out.model, st.horizon_s, st.stride, st.sensor_box_m);
+  out.comparisons = check.comparisons;
+  if (check.inclusions != check.comparisons) {
+    throw ValidationError("identify: the identified lag model does not give c_sub = 1 under the monitor (" +
+                          std::to_string(check.comparisons - check.inclusions) + " of " +
+                          std::to_string(check.comparisons) + " comparisons outside)");
   }
   out.verified = true;
   return out;

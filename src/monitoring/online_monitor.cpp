@@ -90,6 +90,7 @@ void OnlineMonitorSettings::validate() const {
   positive(dropout_periods, "dropout_periods");
   if (outliers_before_failure == 0) throw SettingError("online monitor setting outliers_before_failure: must be >= 1");
   if (max_branches == 0) throw SettingError("online monitor setting max_branches: must be >= 1");
+  if (velocity_iterations < 1) throw SettingError("online monitor setting velocity_iterations: must be >= 1");
   if (build_budget < 2) throw SettingError("online monitor setting build_budget: must be >= 2");
   if (horizon_s / control_period_s > 1e6) throw SettingError("online monitor setting horizon_s: more than 10^6 control periods");
 }
@@ -189,6 +190,25 @@ void OnlineMonitor::refresh(double t, bool restart) {
   set_verdict(v);
 }
 
+IntervalVector3 OnlineMonitor::anchor_velocity(const OpenLoopPropagator& predicted, const std::array<double, 3>& p,
+                                               const OnlineMeasurement& m) {
+  history_.push(m.t, p, exact(m.command));
+  if (!model_.is_lag()) return predicted.velocity();
+  bool contradicted = false;
+  const IntervalVector3 fd = lag_velocity_enclosure(history_, settings_.sensor_box_m, model_.lag(),
+                                                    settings_.velocity_iterations, &contradicted);
+  IntervalVector3 v = predicted.velocity();
+  for (std::size_t i = 0; i < 3; ++i) {
+    const Interval both = v[i] & fd[i];
+    // Both enclose v(m.t) under the model: an empty intersection means the data
+    // contradict it; keep the hull then (an enclosure if either one is).
+    v[i] = both.is_empty() ? (v[i] | fd[i]) : both;
+    contradicted = contradicted || both.is_empty();
+  }
+  if (contradicted) ++velocity_contradictions_;
+  return v;
+}
+
 OnlineUpdate OnlineMonitor::update(const OnlineMeasurement& m, double now) {
   // Validation first: a rejected sample changes nothing but the log.
   if (!std::isfinite(m.t) || !finite(m.position) || !finite(m.command) || !finite(m.tracker.target) ||
@@ -201,7 +221,10 @@ OnlineUpdate OnlineMonitor::update(const OnlineMeasurement& m, double now) {
 
   const PositionBox measured = box_around(m.position, settings_.sensor_box_m);
   OnlineStatus status = OnlineStatus::kAccepted;
+  const std::array<double, 3> p{m.position.x, m.position.y, m.position.z};
   if (!started_) {
+    history_.clear();
+    history_.push(m.t, p, exact(m.command));
     anchor_ = OpenLoopPropagator(model_, measured, a_priori_velocity(model_));
     started_ = true;
     t_measured_ = m.t;
@@ -218,9 +241,11 @@ OnlineUpdate OnlineMonitor::update(const OnlineMeasurement& m, double now) {
         log(OnlineEventKind::kReacquired, m.t, gap, 0);
       }
       // The measurement box contains the truth (sensor bound): it is the new anchor,
-      // as a log monitor's tube starts from it. The lag model's velocity comes from
-      // the prediction (it encloses the velocity at m.t).
-      anchor_ = OpenLoopPropagator(model_, measured, predicted.velocity());
+      // as a log monitor's tube starts from it. The lag model's velocity: the
+      // prediction's (an enclosure of the velocity at m.t) intersected with the
+      // finite-difference contractor on the recent accepted measurements (another
+      // enclosure, lag_velocity_enclosure); their intersection encloses it too.
+      anchor_ = OpenLoopPropagator(model_, measured, anchor_velocity(predicted, p, m));
       t_measured_ = m.t;
       consecutive_outliers_ = 0;
       blind_since_.reset();
@@ -231,6 +256,9 @@ OnlineUpdate OnlineMonitor::update(const OnlineMeasurement& m, double now) {
       if (consecutive_outliers_ >= settings_.outliers_before_failure) {
         log(OnlineEventKind::kModelFailure, m.t, static_cast<double>(consecutive_outliers_), 0);
         log(OnlineEventKind::kRecentred, m.t, 0.0, 0);
+        // The history rests on the falsified model's acceptances: start it again.
+        history_.clear();
+        history_.push(m.t, p, exact(m.command));
         anchor_ = OpenLoopPropagator(model_, measured, a_priori_velocity(model_));
         t_measured_ = m.t;
         consecutive_outliers_ = 0;
@@ -240,6 +268,9 @@ OnlineUpdate OnlineMonitor::update(const OnlineMeasurement& m, double now) {
         // Not re-centred: the model's prediction stays the anchor (blind since the
         // last accepted measurement).
         anchor_ = predicted;
+        // The command sent with the rejected sample also acts before the next
+        // accepted one: the history's last interval must include it.
+        history_.widen_last_command(exact(m.command));
         if (!blind_since_) blind_since_ = t_measured_;
         status = OnlineStatus::kOutlier;
       }
@@ -276,6 +307,7 @@ OnlineUpdate OnlineMonitor::missing(double t, const std::optional<Vec3>& command
     const Interval any(-route_.pi.saturation, route_.pi.saturation);
     held_command_ = {any, any, any};
   }
+  history_.widen_last_command(held_command_);
   refresh(t, false);
   return {OnlineStatus::kAccepted, verdict_};
 }

@@ -89,57 +89,133 @@ PositionBox OpenLoopPropagator::step(const Interval& dt, const IntervalVector3& 
   }
 
   const LagVelocityModel& l = model_->lag();
+  // The coefficients depend on dt and tau only: a closed-loop tube steps with the
+  // same control period every tick, so they are computed once (the same values).
+  if (!(lag_dt_.lb() == dt.lb() && lag_dt_.ub() == dt.ub())) {
+    for (std::size_t i = 0; i < 3; ++i) lag_coefficients_[i] = lag_step_coefficients(dt, l.tau[i]);
+    lag_dt_ = dt;
+  }
   for (std::size_t i = 0; i < 3; ++i) {
-    const Interval tau = l.tau[i];
-    // e = exp(-dt/tau): decreasing in dt, increasing in tau.
-    const Interval e_lo_arg = -(Interval(dt.ub()) / Interval(tau.lb()));
-    const Interval e_hi_arg = -(Interval(dt.lb()) / Interval(tau.ub()));
-    const Interval e(exp_enclosure(e_lo_arg).lb(), exp_enclosure(e_hi_arg).ub());
-    // g = tau (1 - exp(-dt/tau)): increasing in tau and in dt.
-    const Interval g_lo = Interval(tau.lb()) * (1.0 - exp_enclosure(-(Interval(dt.lb()) / tau.lb())));
-    const Interval g_hi = Interval(tau.ub()) * (1.0 - exp_enclosure(-(Interval(dt.ub()) / tau.ub())));
-    const Interval g(std::max(0.0, g_lo.lb()), g_hi.ub());
-    // dt - g >= 0 (g <= dt since 1 - e^-x <= x); intersecting keeps the enclosure.
-    const Interval rest = (dt - g) & Interval(0.0, dt.ub());
-    const Interval v_inf = l.k[i] * u[i] + tau * l.beta_v[i];
-    const Interval v0 = velocity_[i];
-    const Interval v1 = e * v0 + (1.0 - e) * v_inf;
-    const Interval w1 = position_[i] + g * v0 + rest * v_inf;
-    over[i] = position_[i] + sweep(dt, v0 | v1);
-    over[i] |= w1;
-    position_[i] = w1;
-    velocity_[i] = v1;
+    over[i] = lag_axis_advance(dt, lag_coefficients_[i], l.k[i] * u[i], l.tau[i], l.beta_v[i], position_[i],
+                               velocity_[i]);
   }
   return over;
 }
 
-IntervalVector3 lag_initial_velocity(const FlightLog& log, std::size_t s, double sensor_box_m,
-                                     const LagVelocityModel& model) {
-  IntervalVector3 v{};
-  for (std::size_t i = 0; i < 3; ++i) v[i] = Interval(-model.v_max[i], model.v_max[i]);
-  if (s >= log.samples.size()) return v;
-  const FlightSample& now = log.samples[s];
-  for (std::size_t m = 1; m <= s && m <= 64; m *= 2) {
-    const FlightSample& then = log.samples[s - m];
-    const Interval dT = Interval(now.t) - Interval(then.t);
-    if (!(dT.lb() > 0.0)) continue;
-    for (std::size_t i = 0; i < 3; ++i) {
-      double u_max = 0.0;
-      for (std::size_t j = s - m; j < s; ++j) u_max = std::max(u_max, std::fabs(log.samples[j].command[i]));
-      const Interval a_max = (Interval(model.k[i].mag()) * u_max + model.v_max[i]) /
-                                 Interval(model.tau[i].lb()) +
-                             model.beta_v[i].mag();
-      const Interval diff = Interval(now.position[i]) - Interval(then.position[i]);
-      const Interval mean = diff / dT;
-      const Interval err = (2.0 * Interval(sensor_box_m)) / dT + a_max * dT / 2.0;
-      const Interval window = mean + Interval(-err.ub(), err.ub());
-      const Interval both = v[i] & window;
-      // Both are enclosures of the same velocity: an empty intersection means the
-      // data contradict the model's a priori bounds; keep the a priori one then.
-      if (!both.is_empty()) v[i] = both;
+LagStepCoefficients lag_step_coefficients(const Interval& dt, const Interval& tau) noexcept {
+  LagStepCoefficients c;
+  // e = exp(-dt/tau): decreasing in dt, increasing in tau.
+  const Interval e_lo_arg = -(Interval(dt.ub()) / Interval(tau.lb()));
+  const Interval e_hi_arg = -(Interval(dt.lb()) / Interval(tau.ub()));
+  c.e = Interval(exp_enclosure(e_lo_arg).lb(), exp_enclosure(e_hi_arg).ub());
+  // g = tau (1 - exp(-dt/tau)): increasing in tau and in dt.
+  const Interval g_lo = Interval(tau.lb()) * (1.0 - exp_enclosure(-(Interval(dt.lb()) / tau.lb())));
+  const Interval g_hi = Interval(tau.ub()) * (1.0 - exp_enclosure(-(Interval(dt.ub()) / tau.ub())));
+  c.g = Interval(std::max(0.0, g_lo.lb()), g_hi.ub());
+  // dt - g >= 0 (g <= dt since 1 - e^-x <= x); intersecting keeps the enclosure.
+  c.rest = (dt - c.g) & Interval(0.0, dt.ub());
+  return c;
+}
+
+Interval lag_axis_advance(const Interval& dt, const LagStepCoefficients& c, const Interval& ku, const Interval& tau,
+                          const Interval& beta_v, Interval& w, Interval& v) noexcept {
+  const Interval v_inf = ku + tau * beta_v;
+  const Interval v0 = v;
+  const Interval v1 = c.e * v0 + (1.0 - c.e) * v_inf;
+  const Interval w1 = w + c.g * v0 + c.rest * v_inf;
+  Interval over = w + sweep(dt, v0 | v1);
+  over |= w1;
+  w = w1;
+  v = v1;
+  return over;
+}
+
+Interval lag_axis_step(const Interval& dt, const Interval& ku, const Interval& tau, const Interval& beta_v,
+                       Interval& w, Interval& v) noexcept {
+  return lag_axis_advance(dt, lag_step_coefficients(dt, tau), ku, tau, beta_v, w, v);
+}
+
+void VelocityHistory::push(double t, const std::array<double, 3>& position, const IntervalVector3& command) noexcept {
+  t_[head_] = t;
+  p_[head_] = position;
+  u_[head_] = command;
+  head_ = (head_ + 1) % kCapacity;
+  if (size_ < kCapacity) ++size_;
+}
+
+void VelocityHistory::widen_last_command(const IntervalVector3& command) noexcept {
+  if (size_ == 0) return;
+  IntervalVector3& u = u_[slot(0)];
+  for (std::size_t i = 0; i < 3; ++i) u[i] |= command[i];
+}
+
+Interval lag_axis_velocity_enclosure(const VelocityHistory& h, std::size_t i, double sensor_box_m,
+                                     const Interval& k, const Interval& tau, const Interval& beta_v, double v_max,
+                                     int iterations, bool* contradicted) noexcept {
+  // The window lengths (samples back): dense at the short end, where the optimum
+  // dT ~ sqrt(4 r / a) lies for small sensor boxes.
+  static constexpr std::array<std::size_t, 13> kBack{1, 2, 3, 4, 6, 8, 12, 16, 24, 32, 40, 48, 64};
+  const Interval a_priori(-v_max, v_max);
+  const std::size_t n = h.size();
+  if (n < 2) return a_priori;
+  std::array<Interval, kBack.size()> V{}, U{}, fd{}, dT{};
+  std::size_t windows = 0;
+  for (std::size_t w = 0; w < kBack.size() && kBack[w] < n; ++w) windows = w + 1;
+  const Interval r2 = 2.0 * Interval(sensor_box_m);
+  // Per window: dT, the finite difference and the hull of the commands acting in
+  // it (entry j back's command acts from t_j to t_{j-1}, so j = 1 .. m).
+  Interval u_hull = Interval::empty();
+  std::size_t filled = 1;
+  for (std::size_t w = 0; w < windows; ++w) {
+    const std::size_t m = kBack[w];
+    for (; filled <= m; ++filled) u_hull |= h.command(filled, i);
+    U[w] = u_hull;
+    dT[w] = Interval(h.t(0)) - Interval(h.t(m));
+    if (!(dT[w].lb() > 0.0)) return a_priori;  // times not increasing: nothing to learn
+    fd[w] = (Interval(h.position(0, i)) - Interval(h.position(m, i))) / dT[w];
+    V[w] = a_priori;
+  }
+  for (int it = 0; it < iterations; ++it) {
+    for (std::size_t w = windows; w-- > 0;) {
+      if (w + 1 < windows) V[w] &= V[w + 1];  // V[w + 1] already holds every longer window
+      const double a = ((k * U[w] - V[w]) / tau + beta_v).mag();
+      const Interval err = r2 / dT[w] + Interval(a) * dT[w] / 2.0;
+      V[w] &= fd[w] + Interval(-err.ub(), err.ub());
+      if (V[w].is_empty()) {
+        if (contradicted != nullptr) *contradicted = true;
+        return a_priori;
+      }
     }
   }
-  return v;
+  Interval out = a_priori;
+  for (std::size_t w = 0; w < windows; ++w) out &= V[w];
+  return out;
+}
+
+IntervalVector3 lag_velocity_enclosure(const VelocityHistory& h, double sensor_box_m, const LagVelocityModel& model,
+                                       int iterations, bool* contradicted) {
+  IntervalVector3 out{};
+  for (std::size_t i = 0; i < 3; ++i) {
+    out[i] = lag_axis_velocity_enclosure(h, i, sensor_box_m, model.k[i], model.tau[i], model.beta_v[i],
+                                         model.v_max[i], iterations, contradicted);
+  }
+  return out;
+}
+
+IntervalVector3 lag_initial_velocity(const FlightLog& log, std::size_t s, double sensor_box_m,
+                                     const LagVelocityModel& model) {
+  if (s >= log.samples.size()) {
+    return {Interval(-model.v_max[0], model.v_max[0]), Interval(-model.v_max[1], model.v_max[1]),
+            Interval(-model.v_max[2], model.v_max[2])};
+  }
+  VelocityHistory h;
+  const std::size_t first = s >= VelocityHistory::kCapacity - 1 ? s - (VelocityHistory::kCapacity - 1) : 0;
+  for (std::size_t j = first; j <= s; ++j) {
+    const FlightSample& f = log.samples[j];
+    h.push(f.t, {f.position.x, f.position.y, f.position.z},
+           {Interval(f.command.x), Interval(f.command.y), Interval(f.command.z)});
+  }
+  return lag_velocity_enclosure(h, sensor_box_m, model);
 }
 
 }  // namespace tubewatch

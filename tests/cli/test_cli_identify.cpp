@@ -82,6 +82,30 @@ TEST(CliIdentify, WritesAModelThatGivesCsubOneAndPrintsJson) {
   EXPECT_EQ(open_loop_scores({read_flight_log(log)}, m, 0.5, 0, 0.002).c_sub, 1.0);
 }
 
+// The lag model through the command line: the same options, k/tau/beta_v per axis
+// in the JSON, the identification's run time, and a model file the monitor's own
+// open loop scores with c_sub = 1 (an independent check of the "verified" claim).
+TEST(CliIdentify, LagModelKindWritesAVerifiedModel) {
+  const fs::path log = synthetic_log("lag-synthetic.csv");
+  const fs::path out = tmp_dir() / "lag-model.yaml";
+  const CliRun r = run("identify --log " + log.string() + " --model-kind lag --horizon 0.5 --stride 25 --out " +
+                       out.string() + " --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["verified_c_sub_1"].get<bool>());
+  EXPECT_GE(j["runtime_s"].get<double>(), 0.0);
+  ASSERT_EQ(j["axes"].size(), 3u);
+  for (const auto& a : j["axes"]) {
+    EXPECT_LE(a["k"][0].get<double>(), a["k"][1].get<double>());
+    EXPECT_GT(a["tau"][0].get<double>(), 0.0);
+  }
+  const UncertainModel m = load_model(out);
+  ASSERT_TRUE(m.is_lag());
+  const PooledScores s = open_loop_scores({read_flight_log(log)}, m, 0.5, 25, 0.002);
+  EXPECT_EQ(s.inclusions, s.comparisons);
+  EXPECT_GT(s.comparisons, 0u);
+}
+
 TEST(CliIdentify, TextOutputAndSplit) {
   const fs::path log = synthetic_log("split.csv");
   const fs::path model = tmp_dir() / "split.yaml";

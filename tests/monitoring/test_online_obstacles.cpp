@@ -6,7 +6,11 @@
 #include <cstdlib>
 #include <new>
 
+#include "support/shared_data.hpp"
 #include "test_online_flight.hpp"
+#include "tubewatch/io/flight_log_csv.hpp"
+#include "tubewatch/io/model_file.hpp"
+#include "tubewatch/scene/default_scene.hpp"
 
 // Counting allocator for the no-allocation test (counts only while armed).
 namespace {
@@ -136,6 +140,33 @@ TEST(OnlineHotPath, UpdatesAllocateNothingAfterWarmUp) {
       mon.missing(f.inputs[k].t, std::nullopt);  // dropouts too
     } else {
       mon.update(f.inputs[k]);
+    }
+  }
+  g_armed = false;
+  EXPECT_EQ(g_allocations.load(), 0u);
+}
+
+// The lag model's hot path too: the velocity ring (VelocityHistory) and its
+// contractor allocate nothing, on the real flight with the shipped lag model.
+TEST(OnlineHotPath, LagModelUpdatesAllocateNothingAfterWarmUp) {
+  TW_REQUIRE_SHARED(path, "data/tello-u2is/command.txt");
+  const FlightLog log = read_flight_log(path);
+  const UncertainModel model = load_model(test::source_dir() / "examples/models/tello-u2is-lag.yaml");
+  const ClosedLoopRoute route = closed_loop_route(log, MonitorSettings{});
+  const std::vector<OnlineMeasurement> inputs = online_inputs(log, route);
+  OnlineMonitorSettings st;
+  st.sensor_box_m = 0.004;
+  st.build_budget = 96;
+  st.event_capacity = 256;
+  OnlineMonitor mon(u2is_scene(), model, route, st);
+  for (std::size_t k = 0; k < 100; ++k) mon.update(inputs[k]);
+  g_allocations = 0;
+  g_armed = true;
+  for (std::size_t k = 100; k < 900; ++k) {
+    if (k % 37 == 0) {
+      mon.missing(inputs[k].t, inputs[k].command);  // dropouts too
+    } else {
+      mon.update(inputs[k]);
     }
   }
   g_armed = false;

@@ -44,13 +44,36 @@
 // attempts fail. A proved inclusion of the exact box implies the inclusion in
 // the monitor's outward-rounded box, so the monitor then reports c_sub = 1.
 //
-// Lag model v' = ([k] u - v)/[tau] + [beta_v], w' = v (identify_lag): a
-// compass search over ([k], [tau]) per axis, [beta_v] found by bisection for
-// c_sub = 1 at each candidate (inclusion monotonicity: a wider [beta_v] gives a
-// wider tube), the tube being the monitor's own OpenLoopPropagator with its
-// initial velocity enclosure; the final model is accepted only when the
-// monitor's propagation gives c_sub = 1 on every axis. This is a local search:
-// "tightest" is here "no better neighbour at the final step size".
+// Lag model v' = ([k] u - v)/[tau] + [beta_v], w' = v (identify_lag), per axis
+// (the axes are independent: diagonal [k], and the velocity contractor works per
+// axis). The tube is the monitor's own arithmetic on one axis (lag_axis_advance,
+// lag_axis_velocity_enclosure, the same functions as OpenLoopPropagator and
+// lag_initial_velocity), with the step coefficients exp(-dt/tau) cached per [tau].
+//  * For fixed [k], [tau], the tightest [beta_v] by bisections (to 0.3 %):
+//    feasibility (c_sub = 1 on the axis) is monotone under widening [beta_v],
+//    because every enclosure used is inclusion monotone, the contractor's
+//    acceleration bound included. Symmetric [-w, w] first, then each bound.
+//  * ([k], [tau]) by a coarse scan of point models (6 x 6: k over the lower half
+//    of its range, tau log-spaced), then a compass search over (k centre, k radius,
+//    tau centre, tau radius) that may widen them. Objective: the mean width of the
+//    compared boxes on the axis. A local search: "tightest" is "no better
+//    neighbour at the final step size", not a global optimum.
+//  * v_max: the model's invariant speed bound. Under the model, with |u| <= U,
+//    v' = (k u + tau beta - v) / tau points inwards wherever |v| > M =
+//    mag(k) U + ub(tau) mag(beta_v), so [-M, M] is invariant and attracts every
+//    velocity exponentially (time constant <= ub(tau)): a drone that has flown
+//    under the model with such commands for a few tau has |v| <= M. With
+//    v_max_invariant the model is written with v_max_i = min(v_max, M_i) (U the
+//    logs' largest command), which removes the cold-start width of a tube whose
+//    velocity is not yet known from measurements (the online monitor's first anchors).
+//    It is an assumption of the model like the others; the search uses it for
+//    every candidate (it is monotone in [beta_v], so the bisections stay valid).
+//    Off by default: on the real flight it makes the open-loop fit wider (a tighter
+//    initial velocity must be paid for by a wider [beta_v]: mean width 0.29/0.20/0.09 m
+//    against 0.27/0.16/0.08 m) and the closed-loop tubes with it (docs/identification.md).
+//  * The guaranteed check: the monitor's own open loop (open_loop_scores, i.e.
+//    monitor_horizon with its outward-rounded OpenLoopPropagator, all axes at once)
+//    must give c_sub = 1 on every training log; ValidationError otherwise.
 #include <array>
 #include <cstddef>
 #include <string>
@@ -83,7 +106,10 @@ struct IdentifySettings {
   double k_min = 0.0, k_max = 3.0;
   double tau_min = 0.02, tau_max = 5.0;
   double v_max = 2.0;
-  int lag_refinements = 6;
+  int lag_refinements = 3;
+  /// Lag: search and write v_max_i = min(v_max, mag(k_i) max|u_i| + ub(tau_i) mag(beta_v_i))
+  /// (u over the logs), the model's own invariant speed bound (file comment); false: v_max.
+  bool v_max_invariant = false;
 
   /// Throws SettingError naming the bad field.
   void validate() const;

@@ -26,8 +26,13 @@
 //      (event kModelFailure, verdict kModelFailure) and the monitor re-centres on the
 //      measurement with an explicit kRecentred event: from then on its verdicts are
 //      again conditional on the model, which the log says was just falsified.
-//      For the lag model the velocity enclosure is carried by the propagation; the
-//      very first anchor takes |v_i| <= v_max (the model's a priori bound).
+//      For the lag model the velocity enclosure is carried by the propagation and,
+//      at every accepted measurement, intersected with lag_velocity_enclosure
+//      (open_loop_tube.hpp: a contractor on finite differences of the recent
+//      accepted measurements, kept in a fixed ring, VelocityHistory); both are
+//      enclosures of the velocity at that time, so is their intersection. The very
+//      first anchor, and the first after a re-centring, take |v_i| <= v_max (the
+//      model's a priori bound): the history then restarts.
 //   2. The horizon. A tube (online_tube.hpp) starts from an anchor: over the first
 //      control period the command is the one just sent (exact, held); then the
 //      ClosedLoopStepper (closed_loop_stepper.hpp, the same code as the log
@@ -106,6 +111,8 @@ struct OnlineMonitorSettings {
   /// window, which moves about one tick per update).
   std::size_t build_budget = 24;
   std::size_t event_capacity = 1 << 16;  ///< events reserved up front
+  /// Lag model: passes of the velocity contractor at each accepted measurement (>= 1).
+  int velocity_iterations = 4;
 
   /// Throws SettingError naming the bad field.
   void validate() const;
@@ -220,6 +227,9 @@ class OnlineMonitor {
   /// Events not stored because the log reached its reserve twice over (never silently: counted).
   std::size_t events_dropped() const noexcept { return events_dropped_; }
   std::size_t outliers() const noexcept { return outliers_total_; }
+  /// Lag model: accepted measurements at which the velocity contractor and the
+  /// propagated velocity disagreed (the data contradict the model; the hull was kept).
+  std::size_t velocity_contradictions() const noexcept { return velocity_contradictions_; }
   const std::string& obstacle_name(std::size_t i) const { return obstacle_names_.at(i); }
   const OnlineMonitorSettings& settings() const noexcept { return settings_; }
   const ClosedLoopRoute& route() const noexcept { return route_; }
@@ -229,6 +239,9 @@ class OnlineMonitor {
   OnlineUpdate reject(OnlineStatus s, double t);
   void refresh(double t, bool restart);
   void set_verdict(const OnlineVerdict& v);
+  // Records the accepted measurement in history_ and returns the anchor's velocity.
+  IntervalVector3 anchor_velocity(const OpenLoopPropagator& predicted, const std::array<double, 3>& p,
+                                  const OnlineMeasurement& m);
 
   Scene scene_;
   UncertainModel model_;
@@ -245,7 +258,8 @@ class OnlineMonitor {
   IntervalVector3 held_command_{};   // the command acting from t_ on (exact when known)
   TrackerState tracker_{};
   PiState<Interval> pi_{};
-  std::size_t consecutive_outliers_ = 0, outliers_total_ = 0;
+  std::size_t consecutive_outliers_ = 0, outliers_total_ = 0, velocity_contradictions_ = 0;
+  VelocityHistory history_;  // the accepted measurements of the recent past
   OnlineVerdict verdict_;
   bool have_verdict_ = false;
   std::vector<OnlineEvent> events_;

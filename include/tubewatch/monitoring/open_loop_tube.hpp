@@ -47,6 +47,25 @@ namespace tubewatch {
 /// An enclosure of exp(x) for every x in [x] (2 ulps outward of glibc's exp).
 Interval exp_enclosure(const Interval& x) noexcept;
 
+/// The step's coefficients of the closed form, e = exp(-dt/tau), g = tau (1 - e) and
+/// dt - g, enclosed over [dt] and [tau] (outward-rounded; from the end points, by the
+/// monotonicity shown in the file comment). They depend on dt and tau only, so a
+/// search over the other parameters can reuse them.
+struct LagStepCoefficients {
+  Interval e, g, rest;
+};
+LagStepCoefficients lag_step_coefficients(const Interval& dt, const Interval& tau) noexcept;
+/// lag_axis_step with its coefficients given (c = lag_step_coefficients(dt, tau)).
+Interval lag_axis_advance(const Interval& dt, const LagStepCoefficients& c, const Interval& ku, const Interval& tau,
+                          const Interval& beta_v, Interval& w, Interval& v) noexcept;
+/// One axis of the lag model's step (the closed form of the file comment): advances
+/// the position enclosure w and the velocity enclosure v over a step of length [dt]
+/// with the forcing [ku] (the enclosure of k * u over the step's commands) and returns
+/// the enclosure of the positions over the step. Outward-rounded: an enclosure.
+/// OpenLoopPropagator uses it on each axis; identification calls it on one axis.
+Interval lag_axis_step(const Interval& dt, const Interval& ku, const Interval& tau, const Interval& beta_v,
+                       Interval& w, Interval& v) noexcept;
+
 /// The set of positions (and, for the lag model, velocities) of a tube at the
 /// current time, advanced one held command at a time.
 class OpenLoopPropagator {
@@ -78,18 +97,77 @@ class OpenLoopPropagator {
   IntervalVector3 velocity_;
   IntervalVector3 command_integral_{};  // kConstant affine: enclosure of the integral of u
   Interval elapsed_{0.0};               // kConstant affine: enclosure of t - t_s
+  // Lag model: the step coefficients of the last [dt] (reused while [dt] repeats).
+  Interval lag_dt_ = Interval::empty();
+  std::array<LagStepCoefficients, 3> lag_coefficients_{};
 };
 
-/// An enclosure of the lag model's velocity at sample s of the log from the
-/// measurements before it (causal: what an online monitor knows). For m
-/// samples back, with dT = t_s - t_{s-m} and positions known to +-r,
-///   v(t_s) in (p_s - p_{s-m}) / dT  +-  (2 r / dT + a_max dT / 2),
-/// because p_s - p_{s-m} is the integral of v over the window and v differs
-/// from v(t_s) by at most a_max (t_s - t) there, with the a priori bound
-///   |v'| <= a_max = (max|k| max|u| + v_max) / min(tau) + max|beta_v|
-/// (u over the window, |v| <= v_max by the model). The windows m = 1, 2, 4, ...
-/// are intersected with each other and with [-v_max, v_max] (each is an
-/// enclosure, so is their intersection). Outward-rounded.
+/// The recent past the lag model's velocity is enclosed from: a ring of the last
+/// kCapacity measurements (time, measured position, known to +-r of the truth) and,
+/// with each, an enclosure of the command acting from its time to the next one's.
+/// Fixed storage, no allocation (the online monitor keeps one in its hot path).
+class VelocityHistory {
+ public:
+  static constexpr std::size_t kCapacity = 65;  ///< windows up to 64 samples back
+  void clear() noexcept { size_ = 0; }
+  /// Appends a measurement (times strictly increasing; the oldest is forgotten when full).
+  void push(double t, const std::array<double, 3>& position, const IntervalVector3& command) noexcept;
+  /// Widens the newest entry's command by `command` (hull): a command that also acted
+  /// after it, before the next measurement (a missing sample, an outlier rejected).
+  void widen_last_command(const IntervalVector3& command) noexcept;
+  std::size_t size() const noexcept { return size_; }
+  /// Entry i back from the newest (0 = newest), i < size().
+  double t(std::size_t back) const noexcept { return t_[slot(back)]; }
+  double position(std::size_t back, std::size_t axis) const noexcept { return p_[slot(back)][axis]; }
+  const Interval& command(std::size_t back, std::size_t axis) const noexcept { return u_[slot(back)][axis]; }
+
+ private:
+  std::size_t slot(std::size_t back) const noexcept { return (head_ + kCapacity - 1 - back) % kCapacity; }
+  std::array<double, kCapacity> t_{};
+  std::array<std::array<double, 3>, kCapacity> p_{};
+  std::array<IntervalVector3, kCapacity> u_{};
+  std::size_t head_ = 0, size_ = 0;  // head_: the slot the next push writes
+};
+
+/// An enclosure of the lag model's velocity at the newest sample of `history`
+/// (causal: only the past, what an online monitor knows), by a contractor on
+/// finite differences. Outward-rounded; `iterations` >= 1 passes.
+///
+/// Windows W_m = [t_{s-m}, t_s] for m = 1, 2, 3, 4, 6, 8, 12, ..., 64 samples back
+/// (as far as the history reaches), dT = t_s - t_{s-m}, positions known to +-r.
+/// Each window carries a box V_m, started at [-v_max, v_max] (the model's a priori
+/// bound), claimed to contain v(t) for EVERY t in W_m. One pass, for each window
+/// from the longest to the shortest:
+///   (a) V_m &= V_M for every longer window M (W_m is inside W_M, so V_M holds on W_m);
+///   (b) a_m = mag(([k] U_m - V_m) / [tau] + [beta_v]), U_m the hull of the commands
+///       acting in W_m: a bound of |v'| over W_m (the model's v' at every t in W_m is
+///       a value of that interval expression, by the inclusion property);
+///   (c) V_m &= FD_m +- (2 r / dT + a_m dT / 2), FD_m = (p_s - p_{s-m}) / dT.
+/// Proof of (c), given that V_m holds on W_m: the mean of v over W_m is
+/// (w(t_s) - w(t_{s-m})) / dT, within 2 r / dT of FD_m (each measurement within r of
+/// the truth); for any t in W_m, |v(t) - mean| <= (1/dT) integral over W_m of
+/// |v(t) - v(t')| dt' <= (a_m / dT) integral |t - t'| dt' <= a_m dT / 2 (the integral
+/// of |t - t'| over an interval of length dT is at most dT^2 / 2, reached at its
+/// ends). So the right-hand side of (c) contains v on all of W_m, and so does the
+/// intersection. By induction every iterate of every V_m is an enclosure of v over
+/// its window, given the first (the a priori bound); the result, the intersection
+/// of all V_m (each contains v(t_s)), encloses v(t_s). Each iterate only shrinks
+/// (a tighter V gives a smaller a_m), so more passes never lose tightness.
+/// An empty intersection means the data contradict the model (or the sensor bound):
+/// that axis then gets the a priori box and *contradicted (when given) is set.
+IntervalVector3 lag_velocity_enclosure(const VelocityHistory& history, double sensor_box_m,
+                                       const LagVelocityModel& model, int iterations = 4,
+                                       bool* contradicted = nullptr);
+
+/// One axis of lag_velocity_enclosure (axis i of the history, the model's parameters
+/// of that axis); *contradicted is set on an empty intersection (the a priori box is
+/// then returned). No allocation.
+Interval lag_axis_velocity_enclosure(const VelocityHistory& history, std::size_t axis, double sensor_box_m,
+                                     const Interval& k, const Interval& tau, const Interval& beta_v, double v_max,
+                                     int iterations, bool* contradicted) noexcept;
+
+/// The same enclosure at sample s of a log, from samples s-64 .. s (the log's
+/// commands, exact, held over each sample): lag_velocity_enclosure on those.
 IntervalVector3 lag_initial_velocity(const FlightLog& log, std::size_t s, double sensor_box_m,
                                      const LagVelocityModel& model);
 
