@@ -262,7 +262,7 @@ QuadraticForm QuadraticForm::mul(const QuadraticForm& x, const QuadraticForm& y)
   }
 
   // ---- second order: X0 Q_y + Y0 Q_x + (primary part of L_x L_y) --------------
-  quadratic_detail::SmallList<QuadraticTerm, 48> qb;
+  SmallList<QuadraticTerm, 48> qb;
   qb.reserve(x.quad_.size() + y.quad_.size());
   for (const QuadraticTerm& q : y.quad_) {
     const double c = xc * q.coef;
@@ -323,7 +323,7 @@ QuadraticForm QuadraticForm::mul(const QuadraticForm& x, const QuadraticForm& y)
   }
 
   // ---- third order: L_x Q_y + L_y Q_x, Chebyshev-reduced monomials -------------
-  quadratic_detail::SmallList<AffineTerm, 32> lb;
+  SmallList<AffineTerm, 32> lb;
   auto cubic = [&](const AffineTerm& k, const QuadraticTerm& q) {
     const double c = k.coef * q.coef;
     rerr = up_add(rerr, mul_rounding_bound(k.coef, q.coef, c));

@@ -99,7 +99,7 @@ inline double mul_rounding_bound(double a, double b, double p) noexcept {
 
 /// An affine form x0 + sum_i x_i*eps_i + [-e, e] (see the file comment).
 /// A value type; copies are cheap while the form has at most
-/// AffineTermList::kInlineTerms terms (no heap).
+/// AffineTermList::kInline terms (no heap).
 class AffineForm {
  public:
   // ---- construction ------------------------------------------------------

@@ -93,6 +93,7 @@
 #include "tubewatch/arithmetic/interval.hpp"
 #include "tubewatch/arithmetic/noise_symbols.hpp"
 #include "tubewatch/arithmetic/rounding.hpp"
+#include "tubewatch/arithmetic/small_list.hpp"
 
 namespace tubewatch {
 
@@ -106,88 +107,6 @@ static_assert(std::is_trivially_copyable_v<QuadraticTerm>);
 
 namespace quadratic_detail {
 
-/// A contiguous list of trivially copyable T with an inline buffer of N (no heap
-/// below N elements; the same small-buffer idea as AffineTermList).
-template <class T, std::size_t N>
-class SmallList {
-  static_assert(std::is_trivially_copyable_v<T>);
-
- public:
-  SmallList() noexcept = default;
-  SmallList(const SmallList& o) { assign(o.data(), o.size_); }
-  SmallList(SmallList&& o) noexcept { steal(o); }
-  SmallList& operator=(const SmallList& o) {
-    if (this != &o) assign(o.data(), o.size_);
-    return *this;
-  }
-  SmallList& operator=(SmallList&& o) noexcept {
-    if (this != &o) {
-      release();
-      steal(o);
-    }
-    return *this;
-  }
-  ~SmallList() { release(); }
-
-  std::size_t size() const noexcept { return size_; }
-  bool empty() const noexcept { return size_ == 0; }
-  std::size_t capacity() const noexcept { return heap_ ? cap_ : N; }
-  T* data() noexcept { return heap_ ? heap_ : inline_; }
-  const T* data() const noexcept { return heap_ ? heap_ : inline_; }
-  T* begin() noexcept { return data(); }
-  T* end() noexcept { return data() + size_; }
-  const T* begin() const noexcept { return data(); }
-  const T* end() const noexcept { return data() + size_; }
-  T& operator[](std::size_t i) noexcept { return data()[i]; }
-  const T& operator[](std::size_t i) const noexcept { return data()[i]; }
-  std::span<const T> span() const noexcept { return {data(), size_}; }
-  void clear() noexcept { size_ = 0; }
-  void reserve(std::size_t n) {
-    if (n <= capacity()) return;
-    std::size_t cap = std::max(capacity() * 2, n);
-    auto* p = static_cast<T*>(::operator new(cap * sizeof(T)));
-    if (size_ != 0) std::memcpy(static_cast<void*>(p), data(), size_ * sizeof(T));
-    if (heap_) ::operator delete(heap_);
-    heap_ = p;
-    cap_ = cap;
-  }
-  void set_size(std::size_t n) noexcept { size_ = n; }
-  void push_back(const T& t) {
-    if (size_ == capacity()) reserve(size_ + 1);
-    data()[size_++] = t;
-  }
-
- private:
-  void assign(const T* src, std::size_t n) {
-    size_ = 0;
-    reserve(n);
-    if (n != 0) std::memcpy(static_cast<void*>(data()), src, n * sizeof(T));
-    size_ = n;
-  }
-  void steal(SmallList& o) noexcept {
-    if (o.heap_) {
-      heap_ = o.heap_;
-      cap_ = o.cap_;
-      o.heap_ = nullptr;
-      o.cap_ = 0;
-    } else {
-      heap_ = nullptr;
-      cap_ = 0;
-      if (o.size_ != 0) std::memcpy(static_cast<void*>(inline_), o.inline_, o.size_ * sizeof(T));
-    }
-    size_ = o.size_;
-    o.size_ = 0;
-  }
-  void release() noexcept {
-    if (heap_) ::operator delete(heap_);
-    heap_ = nullptr;
-    cap_ = 0;
-  }
-  T* heap_ = nullptr;
-  std::size_t size_ = 0;
-  std::size_t cap_ = 0;
-  T inline_[N];
-};
 
 /// Lexicographic order of second-order terms by (i, j).
 inline bool key_less(const QuadraticTerm& a, const QuadraticTerm& b) noexcept {
@@ -198,7 +117,7 @@ inline bool key_equal(const QuadraticTerm& a, const QuadraticTerm& b) noexcept {
 }  // namespace quadratic_detail
 
 /// A quadratic form (see the file comment). A value type; no heap while it has at
-/// most AffineTermList::kInlineTerms first-order and kInlineQuadraticTerms
+/// most AffineTermList::kInline first-order and kInlineQuadraticTerms
 /// second-order terms.
 class QuadraticForm {
  public:
@@ -206,7 +125,7 @@ class QuadraticForm {
   /// to_interval enumerates the vertices of at most this many symbols of the
   /// second-order part (2^k vertices); beyond, the per-term bound is used.
   static constexpr std::size_t kMaxEnumeratedSymbols = 6;
-  using QuadraticTermList = quadratic_detail::SmallList<QuadraticTerm, kInlineQuadraticTerms>;
+  using QuadraticTermList = SmallList<QuadraticTerm, kInlineQuadraticTerms>;
 
   // ---- construction ------------------------------------------------------
   /// The exact constant 0.
