@@ -10,7 +10,7 @@
 // flight (examples/models/tello-u2is-lag.yaml, sensor box 4 mm, build budget 96: the
 // setting of tests/monitoring/test_online_replay.cpp, which has no false alarm at 1 s).
 //
-//   build-o1/tubewatch_bench --benchmark_filter=OnlineUpdate
+//   build/tubewatch_bench --benchmark_filter=OnlineUpdate
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
