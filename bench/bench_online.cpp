@@ -95,8 +95,7 @@ void BM_OnlineUpdate(benchmark::State& state) { replay_online(state, paper_model
 void BM_OnlineUpdateLag(benchmark::State& state) {
   const std::filesystem::path p = std::filesystem::path(TUBEWATCH_SOURCE_DIR) / "examples/models/tello-u2is-lag.yaml";
   OnlineMonitorSettings st;
-  st.sensor_box_m = 0.004;
-  st.build_budget = 96;
+  st.sensor_box_m = 0.004;  // the model's identification setting (its header)
   replay_online(state, load_model(p), st);
 }
 

@@ -6,7 +6,7 @@
 #   ./build/tubewatch identify --log ../shared/data/tello-u2is/command.txt --model-kind lag \
 #       --horizon 1 --sensor-box 0.004 --stride 10 --out examples/models/tello-u2is-lag.yaml
 # Use it with --sensor-box 0.004 (tests/monitoring/test_online_replay.cpp replays the
-# flight through the online monitor with it, build budget 96: no false alarm at 1 s in either U2IS scene).
+# flight through the online monitor with it, default settings: no false alarm at 1 s in either U2IS scene).
 # The small tau and wide beta_v are what the data allow this model class: the drone's
 # ~0.29 s command latency and its ~17 deg yaw offset are not in the model, so beta_v
 # absorbs them (docs/identification.md, "The lag model").

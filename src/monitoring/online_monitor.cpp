@@ -92,6 +92,9 @@ void OnlineMonitorSettings::validate() const {
   if (max_branches == 0) throw SettingError("online monitor setting max_branches: must be >= 1");
   if (velocity_iterations < 1) throw SettingError("online monitor setting velocity_iterations: must be >= 1");
   if (build_budget < 2) throw SettingError("online monitor setting build_budget: must be >= 2");
+  if (catch_up_budget < build_budget) {
+    throw SettingError("online monitor setting catch_up_budget: must be >= build_budget");
+  }
   if (horizon_s / control_period_s > 1e6) throw SettingError("online monitor setting horizon_s: more than 10^6 control periods");
 }
 
@@ -149,12 +152,16 @@ void OnlineMonitor::refresh(double t, bool restart) {
     active_.start(anchor_, t, held_command_, pi_, tracker_);
     active_.extend(t_end, std::numeric_limits<std::size_t>::max());
     building_.clear();
+    active_from_restart_ = true;
   } else {
     active_.extend(t_end, std::numeric_limits<std::size_t>::max());
     if (!building_.started()) building_.start(anchor_, t, held_command_, pi_, tracker_);
-    if (building_.extend(t_end, settings_.build_budget)) {
+    const bool stale = active_from_restart_ ||
+                       (have_verdict_ && verdict_.kind == OnlineVerdictKind::kCollisionPossible);
+    if (building_.extend(t_end, stale ? settings_.catch_up_budget : settings_.build_budget)) {
       std::swap(active_, building_);
       building_.clear();
+      active_from_restart_ = false;
     }
   }
   active_.drop_before(t);

@@ -12,6 +12,7 @@
 #include "support/shared_data.hpp"
 #include "tubewatch/io/flight_log_csv.hpp"
 #include "tubewatch/io/model_file.hpp"
+#include "tubewatch/monitoring/online_monitor.hpp"
 #include "tubewatch/monitoring/open_loop_tube.hpp"
 
 namespace tubewatch {
@@ -202,29 +203,40 @@ TEST(LagVelocity, RealFlightEnclosureWidth) {
   const FlightLog log = read_flight_log(path);
   const UncertainModel model = load_model(test::source_dir() / "examples/models/tello-u2is-lag.yaml");
   const double r = 0.004;
-  std::array<double, 3> sum{}, worst{};
-  std::size_t n = 0, contradicted = 0;
-  for (std::size_t s = 64; s < log.samples.size(); ++s) {
-    VelocityHistory h;
-    for (std::size_t j = s - 64; j <= s; ++j) {
-      const FlightSample& f = log.samples[j];
-      h.push(f.t, {f.position.x, f.position.y, f.position.z},
-             {Interval(f.command.x), Interval(f.command.y), Interval(f.command.z)});
+  // The passes the log monitor (4) and the online monitor (its default) make; more
+  // passes may only shrink the enclosure (each iterate is intersected with the last).
+  const int online_passes = OnlineMonitorSettings{}.velocity_iterations;
+  std::array<double, 3> mean_online{};
+  for (const int passes : {1, online_passes, 4, 8}) {
+    std::array<double, 3> sum{}, worst{};
+    std::size_t n = 0, contradicted = 0;
+    for (std::size_t s = 64; s < log.samples.size(); ++s) {
+      VelocityHistory h;
+      for (std::size_t j = s - 64; j <= s; ++j) {
+        const FlightSample& f = log.samples[j];
+        h.push(f.t, {f.position.x, f.position.y, f.position.z},
+               {Interval(f.command.x), Interval(f.command.y), Interval(f.command.z)});
+      }
+      bool c = false;
+      const IntervalVector3 v = lag_velocity_enclosure(h, r, model.lag(), passes, &c);
+      contradicted += c;
+      for (std::size_t i = 0; i < 3; ++i) {
+        sum[i] += v[i].diam();
+        worst[i] = std::max(worst[i], v[i].diam());
+      }
+      ++n;
     }
-    bool c = false;
-    const IntervalVector3 v = lag_velocity_enclosure(h, r, model.lag(), 4, &c);
-    contradicted += c;
-    for (std::size_t i = 0; i < 3; ++i) {
-      sum[i] += v[i].diam();
-      worst[i] = std::max(worst[i], v[i].diam());
+    const double N = static_cast<double>(n);
+    std::printf("real flight velocity enclosure width (m/s), %d passes: mean x %.3f y %.3f z %.3f, max %.3f %.3f %.3f\n",
+                passes, sum[0] / N, sum[1] / N, sum[2] / N, worst[0], worst[1], worst[2]);
+    EXPECT_EQ(contradicted, 0u);
+    for (std::size_t i = 0; i < 3; ++i) EXPECT_LT(worst[i], model.lag().v_max[i]);  // tighter than a priori
+    if (passes == online_passes) {
+      for (std::size_t i = 0; i < 3; ++i) mean_online[i] = sum[i] / N;
+    } else if (passes > online_passes) {
+      for (std::size_t i = 0; i < 3; ++i) EXPECT_LE(sum[i] / N, mean_online[i]);  // more passes: never wider
     }
-    ++n;
   }
-  const double N = static_cast<double>(n);
-  std::printf("real flight velocity enclosure width (m/s), mean x %.3f y %.3f z %.3f, max %.3f %.3f %.3f\n",
-              sum[0] / N, sum[1] / N, sum[2] / N, worst[0], worst[1], worst[2]);
-  EXPECT_EQ(contradicted, 0u);
-  for (std::size_t i = 0; i < 3; ++i) EXPECT_LT(worst[i], model.lag().v_max[i]);  // tighter than a priori
 }
 
 }  // namespace

@@ -311,6 +311,9 @@ TEST(OnlineSettings, BadSettingsAreRejected) {
   s = settings();
   s.outliers_before_failure = 0;
   EXPECT_THROW(OnlineMonitor(online_test_scene(), model, route, s), SettingError);
+  s = settings();
+  s.catch_up_budget = s.build_budget - 1;  // the catch-up budget may only add work
+  EXPECT_THROW(OnlineMonitor(online_test_scene(), model, route, s), SettingError);
   EXPECT_THROW(OnlineMonitor(online_test_scene(), model, online_test_route({}), settings()), SettingError);
 }
 

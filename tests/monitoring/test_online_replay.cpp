@@ -28,9 +28,9 @@ namespace {
 // the log has stale motion-capture rows (a position repeated) up to 3.4 mm off the
 // interpolated one, beyond the 2 mm default.
 constexpr double kLagSensorBox = 0.004;
-// Work per update on the newer tube: four times the default, so that the answering tube's
-// anchor stays about 0.1 s old (docs/online.md gives the latency this costs).
-constexpr std::size_t kLagBuildBudget = 96;
+// Work per update on the newer tube: the default (24 branch-ticks, and the catch-up
+// budget, 96, while the answering tube is stale: the cold start, an alarm).
+const std::size_t kLagBuildBudget = OnlineMonitorSettings{}.build_budget;
 
 struct ReplayCounts {
   std::size_t updates = 0, accepted = 0, outliers = 0, failures = 0, anchor_misses = 0;

@@ -44,7 +44,8 @@
 //      at every sample). Two tubes: the ACTIVE one answers; at every update it is
 //      extended to t + horizon (about one tick: the window moves by one sample).
 //      Meanwhile a NEWER one, started from the latest anchor, is built with at most
-//      build_budget branch-ticks per update; when it reaches t + horizon it becomes
+//      build_budget branch-ticks per update (catch_up_budget while the active one is
+//      stale: from a restart, or alarming); when it reaches t + horizon it becomes
 //      the active one and a newer one is started. The verdict at t is taken from the
 //      active tube's ticks that overlap [t, t + horizon]. Sound because a tube from
 //      any earlier anchor still encloses the true trajectory over all the time it
@@ -110,9 +111,20 @@ struct OnlineMonitorSettings {
   /// Work per update on the newer tube, in branch-ticks (>= 2: it must outpace the
   /// window, which moves about one tick per update).
   std::size_t build_budget = 24;
+  /// The same while the answering tube is stale: it came from a restart (the first
+  /// measurement or a re-centring, where a lag model's velocity is only bounded a
+  /// priori) and has not been replaced yet, or its last verdict was "collision
+  /// possible" (a fresher anchor may clear it). Sharpness only: every tube is sound
+  /// whatever the budget. >= build_budget. On the authors' flight with the lag model
+  /// this removes the cold-start alarms of budget 24 at the cost of 96 only for the
+  /// few updates concerned (docs/online.md).
+  std::size_t catch_up_budget = 96;
   std::size_t event_capacity = 1 << 16;  ///< events reserved up front
   /// Lag model: passes of the velocity contractor at each accepted measurement (>= 1).
-  int velocity_iterations = 4;
+  /// 2: on the authors' flight 4 % (x) to 11 % (z) wider than 4 passes, for a third
+  /// less time per update; the propagated velocity is intersected in as well
+  /// (docs/online.md). The log monitor makes 4.
+  int velocity_iterations = 2;
 
   /// Throws SettingError naming the bad field.
   void validate() const;
@@ -262,6 +274,7 @@ class OnlineMonitor {
   VelocityHistory history_;  // the accepted measurements of the recent past
   OnlineVerdict verdict_;
   bool have_verdict_ = false;
+  bool active_from_restart_ = false;  // the answering tube started at a restart, not yet replaced
   std::vector<OnlineEvent> events_;
   std::size_t events_dropped_ = 0;
 };
