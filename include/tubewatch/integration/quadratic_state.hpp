@@ -28,6 +28,7 @@
 #include "tubewatch/arithmetic/quadratic_form.hpp"
 #include "tubewatch/integration/number_traits.hpp"
 #include "tubewatch/integration/state_arithmetic.hpp"
+#include "tubewatch/integration/symbol_condensation.hpp"
 
 namespace tubewatch {
 
@@ -59,30 +60,9 @@ struct StateArithmetic<QuadraticForm> {
     const NoiseSymbolId primary = c.initial_ids.empty() ? 0 : c.initial_ids.back() + 1;
     for (auto& x : z) {
       x.raise_primary_limit(primary);
-      if (c.max_terms > 0 && x.size() + 1 > c.max_terms) condense(x, c);
+      if (c.max_terms > 0 && x.size() + 1 > c.max_terms) condense_keeping_initial(x, c.initial_ids, c.max_terms);
       x.name_error_term(c.symbols.fresh());
     }
-  }
-
- private:
-  static bool is_initial(const Context& c, NoiseSymbolId id) {
-    return std::binary_search(c.initial_ids.begin(), c.initial_ids.end(), id);
-  }
-  // Keeps about half of max_terms first-order symbols (amortized over steps),
-  // the initial ones first, then the largest (as affine_state.hpp).
-  static void condense(QuadraticForm& x, const Context& c) {
-    const std::size_t keep_count = std::max<std::size_t>(1, c.max_terms / 2);
-    std::vector<std::pair<double, NoiseSymbolId>> ranked;
-    ranked.reserve(x.size());
-    for (const auto& t : x.terms()) {
-      const double key = std::fabs(t.coef) + (is_initial(c, t.id) ? 1e300 : 0.0);
-      ranked.emplace_back(key, t.id);
-    }
-    std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
-    std::vector<NoiseSymbolId> kept;
-    for (std::size_t k = 0; k < ranked.size() && k < keep_count; ++k) kept.push_back(ranked[k].second);
-    std::sort(kept.begin(), kept.end());
-    x.absorb_terms_into_error([&](NoiseSymbolId id) { return std::binary_search(kept.begin(), kept.end(), id); });
   }
 };
 
