@@ -221,45 +221,12 @@ QuadraticForm QuadraticForm::mul(const QuadraticForm& x, const QuadraticForm& y)
   double rem = 0.0;   // magnitude of the terms bounded instead of represented
 
   // ---- first order X0 L_y + Y0 L_x, and the shared non-primary symbols --------
-  double pos_lo = 0.0, pos_hi = 0.0, neg_lo = 0.0, neg_hi = 0.0;
   z.lin_.reserve(x.lin_.size() + y.lin_.size());
-  {
-    AffineTerm* out = z.lin_.data();
-    const AffineTerm *a = x.lin_.begin(), *ae = x.lin_.end();
-    const AffineTerm *b = y.lin_.begin(), *be = y.lin_.end();
-    auto emit_one = [&](NoiseSymbolId id, double factor, double coef) {
-      const double c = factor * coef;
-      rerr = up_add(rerr, mul_rounding_bound(factor, coef, c));
-      if (c != 0.0) *out++ = {id, c};
-    };
-    while (a != ae || b != be) {
-      if (b == be || (a != ae && a->id < b->id)) {
-        emit_one(a->id, yc, a->coef);
-        ++a;
-      } else if (a == ae || b->id < a->id) {
-        emit_one(b->id, xc, b->coef);
-        ++b;
-      } else {
-        const double p1 = xc * b->coef, p2 = yc * a->coef, c = p1 + p2;
-        rerr = up_add(rerr, mul_rounding_bound(xc, b->coef, p1));
-        rerr = up_add(rerr, mul_rounding_bound(yc, a->coef, p2));
-        rerr = up_add(rerr, std::fabs(two_sum_error(p1, p2, c)));
-        if (c != 0.0) *out++ = {a->id, c};
-        if (a->id >= lim) {  // shared non-primary symbol: x_k y_k eps_k^2 in [min(0,.), max(0,.)]
-          if ((a->coef > 0.0) == (b->coef > 0.0)) {
-            pos_lo = add_down(pos_lo, mul_down(a->coef, b->coef));
-            pos_hi = add_up(pos_hi, mul_up(a->coef, b->coef));
-          } else {
-            neg_lo = add_down(neg_lo, mul_down(a->coef, b->coef));
-            neg_hi = add_up(neg_hi, mul_up(a->coef, b->coef));
-          }
-        }
-        ++a;
-        ++b;
-      }
-    }
-    z.lin_.set_size(static_cast<std::size_t>(out - z.lin_.data()));
-  }
+  // shared non-primary symbol k: x_k y_k eps_k^2 in [min(0, .), max(0, .)]
+  affine_detail::DiagonalSums d;
+  affine_detail::product_first_order(x.lin_.span(), xc, y.lin_.span(), yc, z.lin_, &rerr, &d,
+                                     [lim](NoiseSymbolId id) { return id >= lim; });
+  const double pos_lo = d.pos_lo, pos_hi = d.pos_hi, neg_lo = d.neg_lo, neg_hi = d.neg_hi;
 
   // ---- second order: X0 Q_y + Y0 Q_x + (primary part of L_x L_y) --------------
   SmallList<QuadraticTerm, 48> qb;

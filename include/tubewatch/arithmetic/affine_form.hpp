@@ -95,6 +95,67 @@ inline double mul_rounding_bound(double a, double b, double p) noexcept {
   return rounding_bound(p, false);
 }
 
+/// Outward bounds of the sum of the products x_k y_k of the shared symbols that
+/// multiply eps_k^2 in [0, 1], split by sign (a product of one sign ranges over
+/// [0, x_k y_k] or [x_k y_k, 0]).
+struct DiagonalSums {
+  double pos_lo = 0.0, pos_hi = 0.0, neg_lo = 0.0, neg_hi = 0.0;
+};
+
+/// The first-order part of a product (x_c + L_x)(y_c + L_y): out = x_c L_y + y_c L_x
+/// over the merged, sorted symbols (terms that round to 0 dropped), the rounding
+/// error of every coefficient added to *rerr (an upper bound, exact TwoSum errors
+/// for the sums of a shared symbol); for every shared symbol k with diagonal(k), the
+/// product x_k y_k (the coefficient of eps_k^2) accumulated into *d. `out` must hold
+/// x.size() + y.size() terms (reserved by the caller). Used by AffineForm::mul
+/// (every shared symbol) and QuadraticForm's product (the non-primary ones).
+template <class Diagonal>
+void product_first_order(std::span<const AffineTerm> x, double xc, std::span<const AffineTerm> y, double yc,
+                         AffineTermList& out_terms, double* rerr_out, DiagonalSums* d_out, Diagonal diagonal) noexcept {
+  using namespace rounding;
+  // Local accumulators: stores through `out` could alias *rerr_out and *d_out,
+  // which would force a reload of each at every term.
+  double rerr = *rerr_out;
+  DiagonalSums d = *d_out;
+  AffineTerm* out = out_terms.data();
+  const AffineTerm *a = x.data(), *ae = x.data() + x.size();
+  const AffineTerm *b = y.data(), *be = y.data() + y.size();
+  auto emit_one = [&](NoiseSymbolId id, double factor, double coef) {
+    const double c = factor * coef;
+    rerr = up_add(rerr, mul_rounding_bound(factor, coef, c));
+    if (c != 0.0) *out++ = {id, c};
+  };
+  while (a != ae || b != be) {
+    if (b == be || (a != ae && a->id < b->id)) {
+      emit_one(a->id, yc, a->coef);
+      ++a;
+    } else if (a == ae || b->id < a->id) {
+      emit_one(b->id, xc, b->coef);
+      ++b;
+    } else {
+      const double p1 = xc * b->coef, p2 = yc * a->coef, c = p1 + p2;
+      rerr = up_add(rerr, mul_rounding_bound(xc, b->coef, p1));
+      rerr = up_add(rerr, mul_rounding_bound(yc, a->coef, p2));
+      rerr = up_add(rerr, std::fabs(two_sum_error(p1, p2, c)));
+      if (c != 0.0) *out++ = {a->id, c};
+      if (diagonal(a->id)) {  // x_k y_k eps_k^2: its sign is the sign of the product
+        if ((a->coef > 0.0) == (b->coef > 0.0)) {
+          d.pos_lo = add_down(d.pos_lo, mul_down(a->coef, b->coef));
+          d.pos_hi = add_up(d.pos_hi, mul_up(a->coef, b->coef));
+        } else {
+          d.neg_lo = add_down(d.neg_lo, mul_down(a->coef, b->coef));
+          d.neg_hi = add_up(d.neg_hi, mul_up(a->coef, b->coef));
+        }
+      }
+      ++a;
+      ++b;
+    }
+  }
+  out_terms.set_size(static_cast<std::size_t>(out - out_terms.data()));
+  *rerr_out = rerr;
+  *d_out = d;
+}
+
 }  // namespace affine_detail
 
 /// An affine form x0 + sum_i x_i*eps_i + [-e, e] (see the file comment).
@@ -432,42 +493,11 @@ class AffineForm {
     AffineForm z;
     const double xc = x.center_, yc = y.center_;
     double rerr = 0.0;
-    double pos_lo = 0.0, pos_hi = 0.0, neg_lo = 0.0, neg_hi = 0.0;
     z.terms_.reserve(x.terms_.size() + y.terms_.size());
-    AffineTerm* out = z.terms_.data();
-    const AffineTerm *a = x.terms_.begin(), *ae = x.terms_.end();
-    const AffineTerm *b = y.terms_.begin(), *be = y.terms_.end();
-    auto emit_one = [&](NoiseSymbolId id, double factor, double coef) {
-      const double c = factor * coef;
-      rerr = up_add(rerr, mul_rounding_bound(factor, coef, c));
-      if (c != 0.0) *out++ = {id, c};
-    };
-    while (a != ae || b != be) {
-      if (b == be || (a != ae && a->id < b->id)) {
-        emit_one(a->id, yc, a->coef);
-        ++a;
-      } else if (a == ae || b->id < a->id) {
-        emit_one(b->id, xc, b->coef);
-        ++b;
-      } else {
-        const double p1 = xc * b->coef, p2 = yc * a->coef, c = p1 + p2;
-        rerr = up_add(rerr, mul_rounding_bound(xc, b->coef, p1));
-        rerr = up_add(rerr, mul_rounding_bound(yc, a->coef, p2));
-        rerr = up_add(rerr, std::fabs(two_sum_error(p1, p2, c)));
-        if (c != 0.0) *out++ = {a->id, c};
-        // the diagonal term x_i*y_i*eps_i^2, its sign is the sign of the product
-        if ((a->coef > 0.0) == (b->coef > 0.0)) {
-          pos_lo = add_down(pos_lo, mul_down(a->coef, b->coef));
-          pos_hi = add_up(pos_hi, mul_up(a->coef, b->coef));
-        } else {
-          neg_lo = add_down(neg_lo, mul_down(a->coef, b->coef));
-          neg_hi = add_up(neg_hi, mul_up(a->coef, b->coef));
-        }
-        ++a;
-        ++b;
-      }
-    }
-    z.terms_.set_size(static_cast<std::size_t>(out - z.terms_.data()));
+    affine_detail::DiagonalSums d;
+    affine_detail::product_first_order(x.terms_.span(), xc, y.terms_.span(), yc, z.terms_, &rerr, &d,
+                                       [](NoiseSymbolId) { return true; });
+    const double pos_lo = d.pos_lo, pos_hi = d.pos_hi, neg_lo = d.neg_lo, neg_hi = d.neg_hi;
     // Q in [q_lo, q_hi] (outward), then Q = shift + [-q_rad, q_rad].
     const double t_lo = std::max(0.0, sub_down(pos_lo, neg_hi));
     const double o_up = std::max(0.0, sub_up(mul_up(rx, ry), t_lo));
