@@ -23,11 +23,16 @@
 #include <cmath>
 #include <string>
 
+#include "tubewatch/integration/reference_fields.hpp"
 #include "tubewatch/integration/validated_integrator.hpp"
 
 using namespace tubewatch;
 
 namespace {
+
+using reference_fields::Brusselator;
+using reference_fields::Lorenz;
+using reference_fields::VanDerPol;
 
 struct Drone {
   template <class T>
@@ -114,29 +119,6 @@ void drone_tube_split(benchmark::State& state) {
   state.counters["x_over_exact"] = hull[0].diam() / exact - 1.0;
 }
 
-struct VanDerPol {
-  template <class T>
-  void operator()(const T&, std::span<const T> y, std::span<const T> p, std::span<T> dy) const {
-    dy[0] = y[1];
-    dy[1] = p[0] * ((1.0 - y[0] * y[0]) * y[1]) - y[0];
-  }
-};
-struct Lorenz {
-  template <class T>
-  void operator()(const T&, std::span<const T> y, std::span<const T> p, std::span<T> dy) const {
-    dy[0] = 10.0 * (y[1] - y[0]);
-    dy[1] = y[0] * (28.0 - y[2]) - y[1];
-    dy[2] = y[0] * y[1] - p[0] * y[2];
-  }
-};
-struct Brusselator {
-  template <class T>
-  void operator()(const T&, std::span<const T> y, std::span<const T> p, std::span<T> dy) const {
-    const T x2y = (y[0] * y[0]) * y[1];
-    dy[0] = 1.0 + x2y - (p[0] + 1.0) * y[0];
-    dy[1] = p[0] * y[0] - x2y;
-  }
-};
 struct Rotation {
   template <class T>
   void operator()(const T&, std::span<const T> y, std::span<const T>, std::span<T> dy) const {

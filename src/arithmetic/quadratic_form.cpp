@@ -146,13 +146,7 @@ QuadraticForm QuadraticForm::scale(const QuadraticForm& x, double a) {
   z.center_ = a * x.center_;
   double rerr = mul_rounding_bound(a, x.center_, z.center_);
   z.lin_.reserve(x.lin_.size());
-  AffineTerm* o = z.lin_.data();
-  for (const AffineTerm& t : x.lin_) {
-    const double c = a * t.coef;
-    rerr = up_add(rerr, mul_rounding_bound(a, t.coef, c));
-    if (c != 0.0) *o++ = {t.id, c};  // an underflow to 0 is covered by rerr
-  }
-  z.lin_.set_size(static_cast<std::size_t>(o - z.lin_.data()));
+  affine_detail::scale_terms(x.lin_.span(), a, z.lin_, &rerr);
   z.quad_.reserve(x.quad_.size());
   QuadraticTerm* q = z.quad_.data();
   for (const QuadraticTerm& t : x.quad_) {

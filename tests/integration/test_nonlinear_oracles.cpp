@@ -10,40 +10,16 @@
 #include <string>
 
 #include "reference_solutions.hpp"
+#include "tubewatch/integration/reference_fields.hpp"
 #include "tubewatch/integration/validated_integrator.hpp"
 
 using namespace tubewatch;
 
 namespace {
 
-// Van der Pol: x' = y, y' = mu (1 - x^2) y - x.
-struct VanDerPol {
-  template <class T>
-  void operator()(const T&, std::span<const T> y, std::span<const T> p, std::span<T> dy) const {
-    dy[0] = y[1];
-    dy[1] = p[0] * ((1.0 - y[0] * y[0]) * y[1]) - y[0];
-  }
-};
-
-// Lorenz (sigma = 10, rho = 28, beta = 8/3 with beta as an interval constant).
-struct Lorenz {
-  template <class T>
-  void operator()(const T&, std::span<const T> y, std::span<const T> p, std::span<T> dy) const {
-    dy[0] = 10.0 * (y[1] - y[0]);
-    dy[1] = y[0] * (28.0 - y[2]) - y[1];
-    dy[2] = y[0] * y[1] - p[0] * y[2];
-  }
-};
-
-// Brusselator: x' = A + x^2 y - (B + 1) x, y' = B x - x^2 y, A = 1, B in [1.45, 1.55].
-struct Brusselator {
-  template <class T>
-  void operator()(const T&, std::span<const T> y, std::span<const T> p, std::span<T> dy) const {
-    const T x2y = (y[0] * y[0]) * y[1];
-    dy[0] = 1.0 + x2y - (p[0] + 1.0) * y[0];
-    dy[1] = p[0] * y[0] - x2y;
-  }
-};
+using reference_fields::Brusselator;
+using reference_fields::Lorenz;
+using reference_fields::VanDerPol;
 
 // Damped pendulum: theta' = omega, omega' = -g sin(theta) - c omega.
 struct Pendulum {

@@ -95,6 +95,21 @@ inline double mul_rounding_bound(double a, double b, double p) noexcept {
   return rounding_bound(p, false);
 }
 
+/// out = a * x term by term (terms that underflow to 0 dropped), the rounding
+/// error of every coefficient, and of every dropped one, added to *rerr (an upper
+/// bound). `out` must hold x.size() terms. AffineForm::scale and QuadraticForm::scale.
+inline void scale_terms(std::span<const AffineTerm> x, double a, AffineTermList& out_terms, double* rerr_out) noexcept {
+  double rerr = *rerr_out;
+  AffineTerm* out = out_terms.data();
+  for (const AffineTerm& t : x) {
+    const double c = a * t.coef;
+    rerr = up_add(rerr, mul_rounding_bound(a, t.coef, c));
+    if (c != 0.0) *out++ = {t.id, c};  // an underflow to 0 is covered by rerr
+  }
+  out_terms.set_size(static_cast<std::size_t>(out - out_terms.data()));
+  *rerr_out = rerr;
+}
+
 /// Outward bounds of the sum of the products x_k y_k of the shared symbols that
 /// multiply eps_k^2 in [0, 1], split by sign (a product of one sign ranges over
 /// [0, x_k y_k] or [x_k y_k, 0]).
@@ -433,13 +448,7 @@ class AffineForm {
     z.center_ = a * x.center_;
     double rerr = mul_rounding_bound(a, x.center_, z.center_);
     z.terms_.reserve(x.terms_.size());
-    AffineTerm* out = z.terms_.data();
-    for (const AffineTerm& t : x.terms_) {
-      const double c = a * t.coef;
-      rerr = up_add(rerr, mul_rounding_bound(a, t.coef, c));
-      if (c != 0.0) *out++ = {t.id, c};  // an underflow to 0 is covered by rerr
-    }
-    z.terms_.set_size(static_cast<std::size_t>(out - z.terms_.data()));
+    affine_detail::scale_terms(x.terms_.span(), a, z.terms_, &rerr);
     z.err_ = up_add(rounding::mul_up(std::fabs(a), x.err_), rerr);
     z.normalize();
     return z;

@@ -1,0 +1,40 @@
+#pragma once
+// Vector fields of the validated-integration literature, written once over the
+// number type (vector_field.hpp), for the oracle tests
+// (tests/integration/test_nonlinear_oracles.cpp), the benchmarks
+// (bench/bench_integration.cpp) and as examples of a user's own field.
+// The parameter p[0] of each is the uncertain one.
+#include <span>
+
+namespace tubewatch::reference_fields {
+
+/// Van der Pol: x' = y, y' = mu (1 - x^2) y - x, mu = p[0].
+struct VanDerPol {
+  template <class T>
+  void operator()(const T&, std::span<const T> y, std::span<const T> p, std::span<T> dy) const {
+    dy[0] = y[1];
+    dy[1] = p[0] * ((1.0 - y[0] * y[0]) * y[1]) - y[0];
+  }
+};
+
+/// Lorenz, sigma = 10, rho = 28, beta = p[0] (8/3 as an interval constant).
+struct Lorenz {
+  template <class T>
+  void operator()(const T&, std::span<const T> y, std::span<const T> p, std::span<T> dy) const {
+    dy[0] = 10.0 * (y[1] - y[0]);
+    dy[1] = y[0] * (28.0 - y[2]) - y[1];
+    dy[2] = y[0] * y[1] - p[0] * y[2];
+  }
+};
+
+/// Brusselator: x' = A + x^2 y - (B + 1) x, y' = B x - x^2 y, A = 1, B = p[0].
+struct Brusselator {
+  template <class T>
+  void operator()(const T&, std::span<const T> y, std::span<const T> p, std::span<T> dy) const {
+    const T x2y = (y[0] * y[0]) * y[1];
+    dy[0] = 1.0 + x2y - (p[0] + 1.0) * y[0];
+    dy[1] = p[0] * y[0] - x2y;
+  }
+};
+
+}  // namespace tubewatch::reference_fields
