@@ -47,3 +47,12 @@ foreach(layer IN LISTS layers)
     set_tests_properties(long_${tname} PROPERTIES LABELS "long;${layer}")
   endforeach()
 endforeach()
+
+# The closed-loop stepper has two rounding paths (closed_loop_stepper.cpp): the
+# AVX-512 one on CPUs that have it, the portable one elsewhere. The regression
+# suite runs once more with the portable path forced, so both are compared with
+# the reference on any machine.
+add_test(NAME portable_closed_loop_regression COMMAND test_closed_loop_regression --gtest_filter=-*Long*
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(portable_closed_loop_regression PROPERTIES LABELS "monitoring"
+                     ENVIRONMENT "TUBEWATCH_DISABLE_AVX512=1")

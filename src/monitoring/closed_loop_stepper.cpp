@@ -20,6 +20,7 @@
 
 #include "tubewatch/core/error.hpp"
 #include "tubewatch/arithmetic/branchless_rounding.hpp"
+#include "tubewatch/arithmetic/embedded_rounding.hpp"
 
 namespace tubewatch {
 namespace {
@@ -64,39 +65,68 @@ bool finite_box(const PositionBox& b) noexcept {
 
 bool finite_point(Vec3 p) noexcept { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
 
+// The two sets of rounded operations the monotone tick is compiled with
+// (tick_monotone_with<R>). Both give the bounds rounding.hpp gives, as values,
+// for the tick's operands (finite, moderate: the preconditions of
+// tick_monotone): PortableRounding bit for bit on every input
+// (branchless_rounding.hpp); EmbeddedRounding by the instruction's own
+// directed rounding (embedded_rounding.hpp: the same values except, for
+// products below 2^-960 or sums near DBL_MAX, tighter bounds that are still
+// bounds; the sign of a zero may differ, which no operation below depends on:
+// comparisons, min and max see -0 == +0, and a zero factor or addend gives a
+// zero product or an unchanged sum either way).
+struct PortableRounding {
+  [[gnu::always_inline]] static double add_down(double x, double y) noexcept { return branchless::add_down(x, y); }
+  [[gnu::always_inline]] static double add_up(double x, double y) noexcept { return branchless::add_up(x, y); }
+  [[gnu::always_inline]] static double sub_down(double x, double y) noexcept { return branchless::sub_down(x, y); }
+  [[gnu::always_inline]] static double sub_up(double x, double y) noexcept { return branchless::sub_up(x, y); }
+  [[gnu::always_inline]] static double mul_down(double x, double y) noexcept { return branchless::mul_down(x, y); }
+  [[gnu::always_inline]] static double mul_up(double x, double y) noexcept { return branchless::mul_up(x, y); }
+};
+struct EmbeddedRounding {
+  [[gnu::always_inline]] static double add_down(double x, double y) noexcept { return embedded_rounding::add_down(x, y); }
+  [[gnu::always_inline]] static double add_up(double x, double y) noexcept { return embedded_rounding::add_up(x, y); }
+  [[gnu::always_inline]] static double sub_down(double x, double y) noexcept { return embedded_rounding::sub_down(x, y); }
+  [[gnu::always_inline]] static double sub_up(double x, double y) noexcept { return embedded_rounding::sub_up(x, y); }
+  [[gnu::always_inline]] static double mul_down(double x, double y) noexcept { return embedded_rounding::mul_down(x, y); }
+  [[gnu::always_inline]] static double mul_up(double x, double y) noexcept { return embedded_rounding::mul_up(x, y); }
+};
+
 // The lower bound of Interval [a, b] * [c, d] (non-empty operands), the same
 // case analysis and the same mul_down calls as operator* in interval.hpp.
+template <class R>
 [[gnu::always_inline]] inline double product_lb(double a, double b, double c, double d) noexcept {
   if ((a == 0.0 && b == 0.0) || (c == 0.0 && d == 0.0)) return 0.0;
   if (a >= 0.0) {
-    if (c >= 0.0) return mul_down(a, c);
-    return mul_down(b, c);  // d <= 0 and c < 0 < d both give b * c
+    if (c >= 0.0) return R::mul_down(a, c);
+    return R::mul_down(b, c);  // d <= 0 and c < 0 < d both give b * c
   }
   if (b <= 0.0) {
-    if (c >= 0.0) return mul_down(a, d);
-    if (d <= 0.0) return mul_down(b, d);
-    return mul_down(a, d);
+    if (c >= 0.0) return R::mul_down(a, d);
+    if (d <= 0.0) return R::mul_down(b, d);
+    return R::mul_down(a, d);
   }
-  if (c >= 0.0) return mul_down(a, d);
-  if (d <= 0.0) return mul_down(b, c);
-  return std::min(mul_down(a, d), mul_down(b, c));
+  if (c >= 0.0) return R::mul_down(a, d);
+  if (d <= 0.0) return R::mul_down(b, c);
+  return std::min(R::mul_down(a, d), R::mul_down(b, c));
 }
 
 // The upper bound of Interval [a, b] * [c, d], as operator* computes it.
+template <class R>
 [[gnu::always_inline]] inline double product_ub(double a, double b, double c, double d) noexcept {
   if ((a == 0.0 && b == 0.0) || (c == 0.0 && d == 0.0)) return 0.0;
   if (a >= 0.0) {
-    if (c >= 0.0) return mul_up(b, d);
-    if (d <= 0.0) return mul_up(a, d);
-    return mul_up(b, d);
+    if (c >= 0.0) return R::mul_up(b, d);
+    if (d <= 0.0) return R::mul_up(a, d);
+    return R::mul_up(b, d);
   }
   if (b <= 0.0) {
-    if (c >= 0.0) return mul_up(b, c);
-    return mul_up(a, c);  // d <= 0 and c < 0 < d both give a * c
+    if (c >= 0.0) return R::mul_up(b, c);
+    return R::mul_up(a, c);  // d <= 0 and c < 0 < d both give a * c
   }
-  if (c >= 0.0) return mul_up(b, d);
-  if (d <= 0.0) return mul_up(a, c);
-  return std::max(mul_up(a, c), mul_up(b, d));
+  if (c >= 0.0) return R::mul_up(b, d);
+  if (d <= 0.0) return R::mul_up(a, c);
+  return std::max(R::mul_up(a, c), R::mul_up(b, d));
 }
 
 // The saturated P command over the corner [x] +- r, as pi_step<Interval> with
@@ -111,11 +141,16 @@ bool finite_point(Vec3 p) noexcept { return std::isfinite(p.x) && std::isfinite(
 //            (tubewatch::max/min on non-empty intervals).
 // Each bound depends on one end of the corner only, so each is computed alone.
 // Preconditions: x, w, r, kp, s finite, r >= 0, kp >= 0, s > 0.
+template <class R>
 struct Law {
   double w, r, kp, s;
   [[gnu::always_inline]] double clamp(double u) const noexcept { return std::min(std::max(u, -s), s); }
-  [[gnu::always_inline]] double lo(double x) const noexcept { return clamp(mul_down(kp, sub_down(w, add_up(x, r)))); }
-  [[gnu::always_inline]] double hi(double x) const noexcept { return clamp(mul_up(kp, sub_up(w, sub_down(x, r)))); }
+  [[gnu::always_inline]] double lo(double x) const noexcept {
+    return clamp(R::mul_down(kp, R::sub_down(w, R::add_up(x, r))));
+  }
+  [[gnu::always_inline]] double hi(double x) const noexcept {
+    return clamp(R::mul_up(kp, R::sub_up(w, R::sub_down(x, r))));
+  }
 };
 
 // product_lb(alpha, u) with u the command over the corner at x. When alpha
@@ -124,33 +159,35 @@ struct Law {
 // c = d = 0 gives 0, and so does mul_down(a, 0)); for b <= 0 it is
 // mul_down(b, d) if d <= 0 else mul_down(a, d) (c >= 0 with d <= 0 means
 // c = d = 0: 0 either way).
-[[gnu::always_inline]] inline double lower_product(double a, double b, const Law& law, double x) noexcept {
+template <class R>
+[[gnu::always_inline]] inline double lower_product(double a, double b, const Law<R>& law, double x) noexcept {
   if (a == 0.0 && b == 0.0) return 0.0;
   if (a >= 0.0) {
     const double c = law.lo(x);
-    return c >= 0.0 ? mul_down(a, c) : mul_down(b, c);
+    return c >= 0.0 ? R::mul_down(a, c) : R::mul_down(b, c);
   }
   if (b <= 0.0) {
     const double d = law.hi(x);
-    return d <= 0.0 ? mul_down(b, d) : mul_down(a, d);
+    return d <= 0.0 ? R::mul_down(b, d) : R::mul_down(a, d);
   }
-  return product_lb(a, b, law.lo(x), law.hi(x));
+  return product_lb<R>(a, b, law.lo(x), law.hi(x));
 }
 
 // product_ub(alpha, u), likewise: for a >= 0 it is mul_up(b, d) if d > 0 else
 // mul_up(a, d) (d = 0 gives 0 both ways); for b <= 0 mul_up(b, c) if c >= 0
 // else mul_up(a, c).
-[[gnu::always_inline]] inline double upper_product(double a, double b, const Law& law, double x) noexcept {
+template <class R>
+[[gnu::always_inline]] inline double upper_product(double a, double b, const Law<R>& law, double x) noexcept {
   if (a == 0.0 && b == 0.0) return 0.0;
   if (a >= 0.0) {
     const double d = law.hi(x);
-    return d > 0.0 ? mul_up(b, d) : mul_up(a, d);
+    return d > 0.0 ? R::mul_up(b, d) : R::mul_up(a, d);
   }
   if (b <= 0.0) {
     const double c = law.lo(x);
-    return c >= 0.0 ? mul_up(b, c) : mul_up(a, c);
+    return c >= 0.0 ? R::mul_up(b, c) : R::mul_up(a, c);
   }
-  return product_ub(a, b, law.lo(x), law.hi(x));
+  return product_ub<R>(a, b, law.lo(x), law.hi(x));
 }
 
 }  // namespace
@@ -159,6 +196,7 @@ ClosedLoopStepper::ClosedLoopStepper(const UncertainModel& model, const ClosedLo
                                      double sensor_box_m, std::size_t max_branches)
     : model_(&model), route_(&route), sensor_r_(sensor_box_m), max_branches_(max_branches) {
   branches_.reserve(2 * max_branches + 2);
+  embedded_ = embedded_rounding::available();
   const PiSettings& pi = route.pi;
   proportional_affine_ = model.is_affine() && pi.ki == 0.0 && std::isfinite(pi.kp) && pi.kp >= 0.0 &&
                          std::isfinite(pi.saturation) && pi.saturation > 0.0 && std::isfinite(sensor_box_m) &&
@@ -310,7 +348,8 @@ bool ClosedLoopStepper::monotone_period(const Interval& dt) const {
 // Interval sum over the command box of the noisy position box.
 // The integral term is not updated: with ki = 0 pi_step<Interval> leaves it out
 // of the command, and no other code reads it.
-PositionBox ClosedLoopStepper::tick_monotone(Branch& br, const Interval& dt) const {
+template <class R>
+PositionBox ClosedLoopStepper::tick_monotone_with(Branch& br, const Interval& dt) const {
   const AffineVelocityModel& a = model_->affine();
   const PiSettings& pi = route_->pi;
   const double r = sensor_r_, kp = pi.kp, s = pi.saturation;
@@ -331,27 +370,38 @@ PositionBox ClosedLoopStepper::tick_monotone(Branch& br, const Interval& dt) con
   PositionBox next{};
   for (std::size_t i = 0; i < 3; ++i) {
     const double x_lo = br.position[i].lb(), x_hi = br.position[i].ub();
-    const Law law{w[static_cast<int>(i)], r, kp, s};
+    const Law<R> law{w[static_cast<int>(i)], r, kp, s};
     const Interval& alpha = a.alpha[i][i];
-    double v_lo = add_down(lower_product(alpha.lb(), alpha.ub(), law, x_lo), a.beta[i].lb());
-    double v_hi = add_up(upper_product(alpha.lb(), alpha.ub(), law, x_hi), a.beta[i].ub());
+    double v_lo = R::add_down(lower_product<R>(alpha.lb(), alpha.ub(), law, x_lo), a.beta[i].lb());
+    double v_hi = R::add_up(upper_product<R>(alpha.lb(), alpha.ub(), law, x_hi), a.beta[i].ub());
     if (!a.diagonal) {
       Interval cross(0.0);
       for (std::size_t j = 0; j < 3; ++j) {
         if (j != i) cross += a.alpha[i][j] * u_box[j];
       }
-      v_lo = add_down(v_lo, cross.lb());
-      v_hi = add_up(v_hi, cross.ub());
+      v_lo = R::add_down(v_lo, cross.lb());
+      v_hi = R::add_up(v_hi, cross.ub());
     }
-    const double step_lo = v_lo >= 0.0 ? mul_down(dt_lo, v_lo) : mul_down(dt_hi, v_lo);
-    const double step_hi = v_hi >= 0.0 ? mul_up(dt_hi, v_hi) : mul_up(dt_lo, v_hi);
-    const double f_lo = add_down(x_lo, step_lo);
-    const double f_hi = add_up(x_hi, step_hi);
+    const double step_lo = v_lo >= 0.0 ? R::mul_down(dt_lo, v_lo) : R::mul_down(dt_hi, v_lo);
+    const double step_hi = v_hi >= 0.0 ? R::mul_up(dt_hi, v_hi) : R::mul_up(dt_lo, v_hi);
+    const double f_lo = R::add_down(x_lo, step_lo);
+    const double f_hi = R::add_up(x_hi, step_hi);
     next[i] = Interval(f_lo, std::max(f_lo, f_hi));
   }
   const PositionBox over = box_hull(br.position, next);
   br.position = next;
   return over;
+}
+
+PositionBox ClosedLoopStepper::tick_monotone(Branch& br, const Interval& dt) const {
+  return tick_monotone_with<PortableRounding>(br, dt);
+}
+
+// The same tick with the instruction's own directed rounding. target("avx512f")
+// lets the compiler use the EVEX encoding for the rest of the function too; it
+// is called only when embedded_rounding::available() (the constructor).
+[[gnu::target("avx512f")]] PositionBox ClosedLoopStepper::tick_monotone_evex(Branch& br, const Interval& dt) const {
+  return tick_monotone_with<EmbeddedRounding>(br, dt);
 }
 
 // Way point switching before the command (WaypointTracker::update order):
@@ -519,7 +569,7 @@ PositionBox ClosedLoopStepper::advance(const Interval& dt, bool allow_switch) {
   bool first = true;
   for (Branch& b : branches_) {
     const bool fast = monotone && !b.tracker.finished && finite_box(b.position) && finite_point(b.tracker.target);
-    const PositionBox o = fast ? tick_monotone(b, dt) : tick(b, dt);
+    const PositionBox o = !fast ? tick(b, dt) : embedded_ ? tick_monotone_evex(b, dt) : tick_monotone(b, dt);
     over = first ? o : box_hull(over, o);
     first = false;
   }

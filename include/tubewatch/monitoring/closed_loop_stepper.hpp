@@ -134,6 +134,12 @@ class ClosedLoopStepper {
   /// product's rounding error, is then one instruction instead of a call into
   /// libm. Both give the same doubles (fma is correctly rounded either way).
   TUBEWATCH_FMA_CLONES PositionBox tick_monotone(Branch& br, const Interval& dt) const;
+  /// The same tick with AVX-512's per-instruction directed rounding
+  /// (arithmetic/embedded_rounding.hpp), used when the CPU has it.
+  PositionBox tick_monotone_evex(Branch& br, const Interval& dt) const;
+  /// The monotone tick's body over a set R of rounded operations.
+  template <class R>
+  PositionBox tick_monotone_with(Branch& br, const Interval& dt) const;
   /// True when tick_monotone applies to this period (all branches alike).
   bool monotone_period(const Interval& dt) const;
   TUBEWATCH_FMA_CLONES void switch_waypoints();
@@ -145,6 +151,8 @@ class ClosedLoopStepper {
   std::size_t max_branches_;
   /// Affine model, ki = 0, finite settings: tick_monotone may be used.
   bool proportional_affine_ = false;
+  /// embedded_rounding::available(): tick_monotone_evex replaces tick_monotone.
+  bool embedded_ = false;
   std::vector<Branch> branches_;
 };
 
