@@ -1,12 +1,16 @@
 // Time to monitor the authors' 25 s real flight (../shared/data/tello-u2is/command.txt)
 // per mode and horizon. Targets (issue 5): open loop, all four horizons, < 0.05 s;
 // closed loop, 1 s horizon, a tube from every measurement (stride 1, ~2400 tubes),
-// < 0.25 s on one core.
+// < 0.25 s on one core. BM_MonitorClosedLoop1sStride1 runs the stepper's default
+// rounding path (the fastest the CPU has, counter `path`); the `Rounding/` rows run
+// each path by name (closed_loop_stepper.hpp, TickRounding; a path the CPU lacks
+// runs the branchless one, as its counter then says).
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
 
 #include "tubewatch/io/flight_log_csv.hpp"
+#include "tubewatch/monitoring/closed_loop_stepper.hpp"
 #include "tubewatch/monitoring/monitor.hpp"
 #include "tubewatch/scene/default_scene.hpp"
 
@@ -44,16 +48,29 @@ void run(benchmark::State& state, MonitorMode mode, std::vector<double> horizons
     benchmark::DoNotOptimize(tubes);
   }
   state.counters["tubes"] = static_cast<double>(tubes);
+  if (mode == MonitorMode::kClosedLoop) state.SetLabel(to_string(tick_rounding_in_use()));
 }
 
 void BM_MonitorOpenLoopPaperTable(benchmark::State& s) { run(s, MonitorMode::kOpenLoop, {1, 3, 12, 15}, 0); }
 void BM_MonitorOpenLoop1sStride1(benchmark::State& s) { run(s, MonitorMode::kOpenLoop, {1}, 1); }
 void BM_MonitorClosedLoop1sStride1(benchmark::State& s) { run(s, MonitorMode::kClosedLoop, {1}, 1); }
 void BM_MonitorClosedLoopPaperTable(benchmark::State& s) { run(s, MonitorMode::kClosedLoop, {1, 3, 12, 15}, 0); }
+void BM_MonitorClosedLoop1sStride1Rounding(benchmark::State& s) {
+  const auto path = static_cast<TickRounding>(s.range(0));
+  set_tick_rounding(path);
+  run(s, MonitorMode::kClosedLoop, {1}, 1);
+  set_tick_rounding(TickRounding::kAuto);
+}
 
 BENCHMARK(BM_MonitorOpenLoopPaperTable)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MonitorOpenLoop1sStride1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MonitorClosedLoop1sStride1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MonitorClosedLoopPaperTable)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MonitorClosedLoop1sStride1Rounding)
+    ->ArgName("path")
+    ->Arg(static_cast<int>(TickRounding::kEmbedded))
+    ->Arg(static_cast<int>(TickRounding::kUpwardWindow))
+    ->Arg(static_cast<int>(TickRounding::kBranchless))
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -48,11 +48,14 @@ foreach(layer IN LISTS layers)
   endforeach()
 endforeach()
 
-# The closed-loop stepper has two rounding paths (closed_loop_stepper.cpp): the
-# AVX-512 one on CPUs that have it, the portable one elsewhere. The regression
-# suite runs once more with the portable path forced, so both are compared with
-# the reference on any machine.
-add_test(NAME portable_closed_loop_regression COMMAND test_closed_loop_regression --gtest_filter=-*Long*
-         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(portable_closed_loop_regression PROPERTIES LABELS "monitoring"
-                     ENVIRONMENT "TUBEWATCH_DISABLE_AVX512=1")
+# The closed-loop stepper's monotone tick has three rounding paths (TickRounding
+# in closed_loop_stepper.hpp): the default run takes the fastest this CPU has;
+# the regression suite runs once more on each path by name, so every path is
+# compared with the reference on any machine (a path the CPU lacks resolves to
+# the branchless one).
+foreach(path IN ITEMS avx512 mxcsr branchless)
+  add_test(NAME closed_loop_regression_${path} COMMAND test_closed_loop_regression --gtest_filter=-*Long*
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(closed_loop_regression_${path} PROPERTIES LABELS "monitoring"
+                       ENVIRONMENT "TUBEWATCH_TICK_ROUNDING=${path}")
+endforeach()

@@ -15,12 +15,16 @@
 #include "tubewatch/monitoring/closed_loop_stepper.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <cstdlib>
+#include <mutex>
 #include <cmath>
 #include <string>
 
 #include "tubewatch/core/error.hpp"
 #include "tubewatch/arithmetic/branchless_rounding.hpp"
 #include "tubewatch/arithmetic/embedded_rounding.hpp"
+#include "tubewatch/arithmetic/upward_window.hpp"
 
 namespace tubewatch {
 namespace {
@@ -76,6 +80,7 @@ bool finite_point(Vec3 p) noexcept { return std::isfinite(p.x) && std::isfinite(
 // comparisons, min and max see -0 == +0, and a zero factor or addend gives a
 // zero product or an unchanged sum either way).
 struct PortableRounding {
+  static constexpr bool kWindow = false;
   [[gnu::always_inline]] static double add_down(double x, double y) noexcept { return branchless::add_down(x, y); }
   [[gnu::always_inline]] static double add_up(double x, double y) noexcept { return branchless::add_up(x, y); }
   [[gnu::always_inline]] static double sub_down(double x, double y) noexcept { return branchless::sub_down(x, y); }
@@ -84,6 +89,7 @@ struct PortableRounding {
   [[gnu::always_inline]] static double mul_up(double x, double y) noexcept { return branchless::mul_up(x, y); }
 };
 struct EmbeddedRounding {
+  static constexpr bool kWindow = false;
   [[gnu::always_inline]] static double add_down(double x, double y) noexcept { return embedded_rounding::add_down(x, y); }
   [[gnu::always_inline]] static double add_up(double x, double y) noexcept { return embedded_rounding::add_up(x, y); }
   [[gnu::always_inline]] static double sub_down(double x, double y) noexcept { return embedded_rounding::sub_down(x, y); }
@@ -92,41 +98,49 @@ struct EmbeddedRounding {
   [[gnu::always_inline]] static double mul_up(double x, double y) noexcept { return embedded_rounding::mul_up(x, y); }
 };
 
+// The window's operations (upward_window.hpp). In a window every plain
+// floating-point operation that rounds would round upward: tick_monotone_with
+// does none on this path (kWindow: comparisons, std::min/max, negation and
+// Interval's bound constructor and hull only, all exact in any mode).
+struct WindowRounding : UpwardWindow {
+  static constexpr bool kWindow = true;
+};
+
 // The lower bound of Interval [a, b] * [c, d] (non-empty operands), the same
 // case analysis and the same mul_down calls as operator* in interval.hpp.
 template <class R>
-[[gnu::always_inline]] inline double product_lb(double a, double b, double c, double d) noexcept {
+[[gnu::always_inline]] inline double product_lb(R& ops, double a, double b, double c, double d) noexcept {
   if ((a == 0.0 && b == 0.0) || (c == 0.0 && d == 0.0)) return 0.0;
   if (a >= 0.0) {
-    if (c >= 0.0) return R::mul_down(a, c);
-    return R::mul_down(b, c);  // d <= 0 and c < 0 < d both give b * c
+    if (c >= 0.0) return ops.mul_down(a, c);
+    return ops.mul_down(b, c);  // d <= 0 and c < 0 < d both give b * c
   }
   if (b <= 0.0) {
-    if (c >= 0.0) return R::mul_down(a, d);
-    if (d <= 0.0) return R::mul_down(b, d);
-    return R::mul_down(a, d);
+    if (c >= 0.0) return ops.mul_down(a, d);
+    if (d <= 0.0) return ops.mul_down(b, d);
+    return ops.mul_down(a, d);
   }
-  if (c >= 0.0) return R::mul_down(a, d);
-  if (d <= 0.0) return R::mul_down(b, c);
-  return std::min(R::mul_down(a, d), R::mul_down(b, c));
+  if (c >= 0.0) return ops.mul_down(a, d);
+  if (d <= 0.0) return ops.mul_down(b, c);
+  return std::min(ops.mul_down(a, d), ops.mul_down(b, c));
 }
 
 // The upper bound of Interval [a, b] * [c, d], as operator* computes it.
 template <class R>
-[[gnu::always_inline]] inline double product_ub(double a, double b, double c, double d) noexcept {
+[[gnu::always_inline]] inline double product_ub(R& ops, double a, double b, double c, double d) noexcept {
   if ((a == 0.0 && b == 0.0) || (c == 0.0 && d == 0.0)) return 0.0;
   if (a >= 0.0) {
-    if (c >= 0.0) return R::mul_up(b, d);
-    if (d <= 0.0) return R::mul_up(a, d);
-    return R::mul_up(b, d);
+    if (c >= 0.0) return ops.mul_up(b, d);
+    if (d <= 0.0) return ops.mul_up(a, d);
+    return ops.mul_up(b, d);
   }
   if (b <= 0.0) {
-    if (c >= 0.0) return R::mul_up(b, c);
-    return R::mul_up(a, c);  // d <= 0 and c < 0 < d both give a * c
+    if (c >= 0.0) return ops.mul_up(b, c);
+    return ops.mul_up(a, c);  // d <= 0 and c < 0 < d both give a * c
   }
-  if (c >= 0.0) return R::mul_up(b, d);
-  if (d <= 0.0) return R::mul_up(a, c);
-  return std::max(R::mul_up(a, c), R::mul_up(b, d));
+  if (c >= 0.0) return ops.mul_up(b, d);
+  if (d <= 0.0) return ops.mul_up(a, c);
+  return std::max(ops.mul_up(a, c), ops.mul_up(b, d));
 }
 
 // The saturated P command over the corner [x] +- r, as pi_step<Interval> with
@@ -143,13 +157,14 @@ template <class R>
 // Preconditions: x, w, r, kp, s finite, r >= 0, kp >= 0, s > 0.
 template <class R>
 struct Law {
+  R& ops;
   double w, r, kp, s;
   [[gnu::always_inline]] double clamp(double u) const noexcept { return std::min(std::max(u, -s), s); }
   [[gnu::always_inline]] double lo(double x) const noexcept {
-    return clamp(R::mul_down(kp, R::sub_down(w, R::add_up(x, r))));
+    return clamp(ops.mul_down(kp, ops.sub_down(w, ops.add_up(x, r))));
   }
   [[gnu::always_inline]] double hi(double x) const noexcept {
-    return clamp(R::mul_up(kp, R::sub_up(w, R::sub_down(x, r))));
+    return clamp(ops.mul_up(kp, ops.sub_up(w, ops.sub_down(x, r))));
   }
 };
 
@@ -164,13 +179,13 @@ template <class R>
   if (a == 0.0 && b == 0.0) return 0.0;
   if (a >= 0.0) {
     const double c = law.lo(x);
-    return c >= 0.0 ? R::mul_down(a, c) : R::mul_down(b, c);
+    return c >= 0.0 ? law.ops.mul_down(a, c) : law.ops.mul_down(b, c);
   }
   if (b <= 0.0) {
     const double d = law.hi(x);
-    return d <= 0.0 ? R::mul_down(b, d) : R::mul_down(a, d);
+    return d <= 0.0 ? law.ops.mul_down(b, d) : law.ops.mul_down(a, d);
   }
-  return product_lb<R>(a, b, law.lo(x), law.hi(x));
+  return product_lb(law.ops, a, b, law.lo(x), law.hi(x));
 }
 
 // product_ub(alpha, u), likewise: for a >= 0 it is mul_up(b, d) if d > 0 else
@@ -181,13 +196,13 @@ template <class R>
   if (a == 0.0 && b == 0.0) return 0.0;
   if (a >= 0.0) {
     const double d = law.hi(x);
-    return d > 0.0 ? R::mul_up(b, d) : R::mul_up(a, d);
+    return d > 0.0 ? law.ops.mul_up(b, d) : law.ops.mul_up(a, d);
   }
   if (b <= 0.0) {
     const double c = law.lo(x);
-    return c >= 0.0 ? R::mul_up(b, c) : R::mul_up(a, c);
+    return c >= 0.0 ? law.ops.mul_up(b, c) : law.ops.mul_up(a, c);
   }
-  return product_ub<R>(a, b, law.lo(x), law.hi(x));
+  return product_ub(law.ops, a, b, law.lo(x), law.hi(x));
 }
 
 }  // namespace
@@ -196,7 +211,7 @@ ClosedLoopStepper::ClosedLoopStepper(const UncertainModel& model, const ClosedLo
                                      double sensor_box_m, std::size_t max_branches)
     : model_(&model), route_(&route), sensor_r_(sensor_box_m), max_branches_(max_branches) {
   branches_.reserve(2 * max_branches + 2);
-  embedded_ = embedded_rounding::available();
+  rounding_ = tick_rounding_in_use();
   const PiSettings& pi = route.pi;
   proportional_affine_ = model.is_affine() && pi.ki == 0.0 && std::isfinite(pi.kp) && pi.kp >= 0.0 &&
                          std::isfinite(pi.saturation) && pi.saturation > 0.0 && std::isfinite(sensor_box_m) &&
@@ -212,6 +227,7 @@ ClosedLoopStepper::ClosedLoopStepper(const UncertainModel& model, const ClosedLo
         proportional_affine_ = false;
       }
     }
+    if (rounding_ == TickRounding::kUpwardWindow && !a.diagonal) rounding_ = TickRounding::kBranchless;
   }
 }
 
@@ -349,7 +365,7 @@ bool ClosedLoopStepper::monotone_period(const Interval& dt) const {
 // The integral term is not updated: with ki = 0 pi_step<Interval> leaves it out
 // of the command, and no other code reads it.
 template <class R>
-PositionBox ClosedLoopStepper::tick_monotone_with(Branch& br, const Interval& dt) const {
+PositionBox ClosedLoopStepper::tick_monotone_with(R& ops, Branch& br, const Interval& dt) const {
   const AffineVelocityModel& a = model_->affine();
   const PiSettings& pi = route_->pi;
   const double r = sensor_r_, kp = pi.kp, s = pi.saturation;
@@ -357,7 +373,9 @@ PositionBox ClosedLoopStepper::tick_monotone_with(Branch& br, const Interval& dt
   const double dt_lo = dt.lb(), dt_hi = dt.ub();
 
   IntervalVector3 u_box{};
-  if (!a.diagonal) {
+  // (The window path is for per-axis alpha only: its cross terms would be
+  // Interval arithmetic, which rounds to nearest.)
+  if (!R::kWindow && !a.diagonal) {
     // The command over the whole noisy box, as tick()'s pi_step<Interval> (the
     // integral term left out: ki = 0).
     const Interval lo(-s), hi(s);
@@ -370,22 +388,22 @@ PositionBox ClosedLoopStepper::tick_monotone_with(Branch& br, const Interval& dt
   PositionBox next{};
   for (std::size_t i = 0; i < 3; ++i) {
     const double x_lo = br.position[i].lb(), x_hi = br.position[i].ub();
-    const Law<R> law{w[static_cast<int>(i)], r, kp, s};
+    const Law<R> law{ops, w[static_cast<int>(i)], r, kp, s};
     const Interval& alpha = a.alpha[i][i];
-    double v_lo = R::add_down(lower_product<R>(alpha.lb(), alpha.ub(), law, x_lo), a.beta[i].lb());
-    double v_hi = R::add_up(upper_product<R>(alpha.lb(), alpha.ub(), law, x_hi), a.beta[i].ub());
-    if (!a.diagonal) {
+    double v_lo = ops.add_down(lower_product(alpha.lb(), alpha.ub(), law, x_lo), a.beta[i].lb());
+    double v_hi = ops.add_up(upper_product(alpha.lb(), alpha.ub(), law, x_hi), a.beta[i].ub());
+    if (!R::kWindow && !a.diagonal) {
       Interval cross(0.0);
       for (std::size_t j = 0; j < 3; ++j) {
         if (j != i) cross += a.alpha[i][j] * u_box[j];
       }
-      v_lo = R::add_down(v_lo, cross.lb());
-      v_hi = R::add_up(v_hi, cross.ub());
+      v_lo = ops.add_down(v_lo, cross.lb());
+      v_hi = ops.add_up(v_hi, cross.ub());
     }
-    const double step_lo = v_lo >= 0.0 ? R::mul_down(dt_lo, v_lo) : R::mul_down(dt_hi, v_lo);
-    const double step_hi = v_hi >= 0.0 ? R::mul_up(dt_hi, v_hi) : R::mul_up(dt_lo, v_hi);
-    const double f_lo = R::add_down(x_lo, step_lo);
-    const double f_hi = R::add_up(x_hi, step_hi);
+    const double step_lo = v_lo >= 0.0 ? ops.mul_down(dt_lo, v_lo) : ops.mul_down(dt_hi, v_lo);
+    const double step_hi = v_hi >= 0.0 ? ops.mul_up(dt_hi, v_hi) : ops.mul_up(dt_lo, v_hi);
+    const double f_lo = ops.add_down(x_lo, step_lo);
+    const double f_hi = ops.add_up(x_hi, step_hi);
     next[i] = Interval(f_lo, std::max(f_lo, f_hi));
   }
   const PositionBox over = box_hull(br.position, next);
@@ -394,14 +412,82 @@ PositionBox ClosedLoopStepper::tick_monotone_with(Branch& br, const Interval& dt
 }
 
 PositionBox ClosedLoopStepper::tick_monotone(Branch& br, const Interval& dt) const {
-  return tick_monotone_with<PortableRounding>(br, dt);
+  PortableRounding ops;
+  return tick_monotone_with(ops, br, dt);
 }
 
 // The same tick with the instruction's own directed rounding. target("avx512f")
 // lets the compiler use the EVEX encoding for the rest of the function too; it
 // is called only when embedded_rounding::available() (the constructor).
 [[gnu::target("avx512f")]] PositionBox ClosedLoopStepper::tick_monotone_evex(Branch& br, const Interval& dt) const {
-  return tick_monotone_with<EmbeddedRounding>(br, dt);
+  EmbeddedRounding ops;
+  return tick_monotone_with(ops, br, dt);
+}
+
+// The same tick with MXCSR rounding upward for its duration (the window's
+// constructor and destructor; the stepper's advance() only calls this for a
+// per-axis alpha, where tick_monotone_with does no rounding plain arithmetic).
+// Not inlined: the window is this function's whole body, so no arithmetic of
+// the caller can be scheduled inside it (upward_window.hpp).
+[[gnu::noinline, gnu::noclone]] PositionBox ClosedLoopStepper::tick_monotone_window(Branch& br,
+                                                                                 const Interval& dt) const {
+  WindowRounding ops;
+  return tick_monotone_with(ops, br, dt);
+}
+
+namespace {
+
+std::atomic<TickRounding> g_tick_rounding{TickRounding::kAuto};
+std::once_flag g_env_once;
+
+// TUBEWATCH_TICK_ROUNDING, read before the first choice is used.
+void read_environment() {
+  std::call_once(g_env_once, [] {
+    const char* v = std::getenv("TUBEWATCH_TICK_ROUNDING");
+    if (v == nullptr) return;
+    const std::string s(v);
+    TickRounding r = TickRounding::kAuto;
+    if (s == "avx512") r = TickRounding::kEmbedded;
+    if (s == "mxcsr") r = TickRounding::kUpwardWindow;
+    if (s == "branchless") r = TickRounding::kBranchless;
+    TickRounding expected = TickRounding::kAuto;
+    g_tick_rounding.compare_exchange_strong(expected, r);
+  });
+}
+
+}  // namespace
+
+void set_tick_rounding(TickRounding choice) noexcept {
+  read_environment();
+  g_tick_rounding.store(choice);
+}
+
+TickRounding tick_rounding_in_use() noexcept {
+  read_environment();
+  const TickRounding r = g_tick_rounding.load();
+  const bool evex = embedded_rounding::kCompiled && embedded_rounding::available();
+  switch (r) {
+    case TickRounding::kAuto:
+      if (evex) return TickRounding::kEmbedded;
+      return UpwardWindow::kCompiled ? TickRounding::kUpwardWindow : TickRounding::kBranchless;
+    case TickRounding::kEmbedded:
+      return evex ? r : TickRounding::kBranchless;
+    case TickRounding::kUpwardWindow:
+      return UpwardWindow::kCompiled ? r : TickRounding::kBranchless;
+    case TickRounding::kBranchless:
+      return r;
+  }
+  return TickRounding::kBranchless;
+}
+
+const char* to_string(TickRounding r) noexcept {
+  switch (r) {
+    case TickRounding::kAuto: return "auto";
+    case TickRounding::kEmbedded: return "avx512";
+    case TickRounding::kUpwardWindow: return "mxcsr";
+    case TickRounding::kBranchless: return "branchless";
+  }
+  return "?";
 }
 
 // Way point switching before the command (WaypointTracker::update order):
@@ -569,7 +655,16 @@ PositionBox ClosedLoopStepper::advance(const Interval& dt, bool allow_switch) {
   bool first = true;
   for (Branch& b : branches_) {
     const bool fast = monotone && !b.tracker.finished && finite_box(b.position) && finite_point(b.tracker.target);
-    const PositionBox o = !fast ? tick(b, dt) : embedded_ ? tick_monotone_evex(b, dt) : tick_monotone(b, dt);
+    PositionBox o;
+    if (!fast) {
+      o = tick(b, dt);
+    } else if (rounding_ == TickRounding::kEmbedded) {
+      o = tick_monotone_evex(b, dt);
+    } else if (rounding_ == TickRounding::kUpwardWindow) {
+      o = tick_monotone_window(b, dt);
+    } else {
+      o = tick_monotone(b, dt);
+    }
     over = first ? o : box_hull(over, o);
     first = false;
   }

@@ -14,7 +14,7 @@
 // twenty cycles of latency for an add_down. The closed-loop tick is a chain of
 // such operations (closed_loop_stepper.cpp); one instruction of four cycles
 // replaces each. `./build/tubewatch_bench --benchmark_filter=ClosedLoop`
-// measures both (the portable one with TUBEWATCH_DISABLE_AVX512=1).
+// measures every path (closed_loop_stepper.hpp, TickRounding).
 //
 // Same bounds as rounding.hpp? rounding::add_down/up and mul_down/up return
 // the correctly rounded directed result (TwoSum and the fma sign test are
@@ -37,8 +37,6 @@
 // can live in code compiled for baseline x86-64 and be called only after
 // available() said yes). Elsewhere kCompiled and available() are false and the
 // names are rounding.hpp's functions.
-#include <cstdlib>
-
 #include "tubewatch/arithmetic/rounding.hpp"
 
 namespace tubewatch::embedded_rounding {
@@ -46,13 +44,9 @@ namespace tubewatch::embedded_rounding {
 #if defined(__x86_64__) && defined(__GNUC__)
 inline constexpr bool kCompiled = true;
 
-/// True when the CPU has AVX-512F and TUBEWATCH_DISABLE_AVX512 is not set in
-/// the environment (read once; the override lets the tests and benchmarks run
-/// the portable path on the same machine).
+/// True when the CPU has AVX-512F (asked once).
 inline bool available() noexcept {
   static const bool ok = [] {
-    const char* off = std::getenv("TUBEWATCH_DISABLE_AVX512");
-    if (off != nullptr && off[0] != '\0' && off[0] != '0') return false;
     __builtin_cpu_init();
     return __builtin_cpu_supports("avx512f") != 0;
   }();

@@ -63,6 +63,27 @@
 
 namespace tubewatch {
 
+/// How the monotone tick (below) gets its outward-rounded operations. Every
+/// choice gives the same boxes (closed_loop_stepper.cpp; the regression test
+/// runs each); they differ in speed and in what the CPU must have.
+enum class TickRounding {
+  kAuto,          ///< the fastest the CPU has: kEmbedded, else kUpwardWindow, else kBranchless
+  kEmbedded,      ///< AVX-512 per-instruction rounding (arithmetic/embedded_rounding.hpp)
+  kUpwardWindow,  ///< MXCSR set upward around the tick (arithmetic/upward_window.hpp), x86-64
+  kBranchless,    ///< round to nearest and a one-ulp step (arithmetic/branchless_rounding.hpp)
+};
+
+/// The process-wide choice for steppers constructed from now on. The default
+/// is kAuto, or the environment variable TUBEWATCH_TICK_ROUNDING (avx512,
+/// mxcsr or branchless) when it is set. Thread-safe.
+void set_tick_rounding(TickRounding choice) noexcept;
+/// What a stepper constructed now uses (kAuto resolved; a choice the CPU or the
+/// build lacks resolved to kBranchless). A model with a full 3x3 alpha uses
+/// kBranchless in place of kUpwardWindow (its cross terms are Interval sums).
+TickRounding tick_rounding_in_use() noexcept;
+/// "avx512", "mxcsr", "branchless" ("auto" for kAuto).
+const char* to_string(TickRounding r) noexcept;
+
 /// The way point sequence and the controller settings a closed-loop tube follows.
 struct ClosedLoopRoute {
   std::vector<Vec3> path;  ///< path[0] the start, path.back() the goal
@@ -135,11 +156,14 @@ class ClosedLoopStepper {
   /// libm. Both give the same doubles (fma is correctly rounded either way).
   TUBEWATCH_FMA_CLONES PositionBox tick_monotone(Branch& br, const Interval& dt) const;
   /// The same tick with AVX-512's per-instruction directed rounding
-  /// (arithmetic/embedded_rounding.hpp), used when the CPU has it.
+  /// (arithmetic/embedded_rounding.hpp).
   PositionBox tick_monotone_evex(Branch& br, const Interval& dt) const;
-  /// The monotone tick's body over a set R of rounded operations.
+  /// The same tick in an UpwardWindow (arithmetic/upward_window.hpp); per-axis
+  /// alpha only.
+  PositionBox tick_monotone_window(Branch& br, const Interval& dt) const;
+  /// The monotone tick's body over a set `ops` of rounded operations.
   template <class R>
-  PositionBox tick_monotone_with(Branch& br, const Interval& dt) const;
+  PositionBox tick_monotone_with(R& ops, Branch& br, const Interval& dt) const;
   /// True when tick_monotone applies to this period (all branches alike).
   bool monotone_period(const Interval& dt) const;
   TUBEWATCH_FMA_CLONES void switch_waypoints();
@@ -151,8 +175,8 @@ class ClosedLoopStepper {
   std::size_t max_branches_;
   /// Affine model, ki = 0, finite settings: tick_monotone may be used.
   bool proportional_affine_ = false;
-  /// embedded_rounding::available(): tick_monotone_evex replaces tick_monotone.
-  bool embedded_ = false;
+  /// Which monotone tick runs (tick_rounding_in_use() at construction).
+  TickRounding rounding_ = TickRounding::kBranchless;
   std::vector<Branch> branches_;
 };
 

@@ -1,5 +1,6 @@
-// embedded_rounding.hpp (AVX-512 per-instruction directed rounding) against two
-// oracles:
+// The hardware's directed rounding, both ways tubewatch uses it:
+// embedded_rounding.hpp (AVX-512 per-instruction rounding) and
+// upward_window.hpp (MXCSR set toward +inf for a scope), against two oracles:
 //   * MPFR: x + y, x - y and x * y computed exactly (2,200 bits hold any sum
 //     or product of two doubles) and rounded to a double towards -inf / +inf
 //     by mpfr_get_d: the functions must return exactly that value (the
@@ -12,10 +13,13 @@
 // Operands: finite ones only (the documented domain), special values (zeros,
 // subnormals, the kExactTiny boundary, DBL_MAX) and random ones over the whole
 // exponent range, with cancellations and exact cases. On a CPU without
-// AVX-512F the test skips with a message (the instructions would fault).
+// AVX-512F the embedded tests skip with a message (the instructions would
+// fault); the window tests need x86-64 only. The window must also give the
+// caller's MXCSR back exactly.
 #include <gtest/gtest.h>
 #include <mpfr.h>
 
+#include <cfenv>
 #include <cfloat>
 #include <cmath>
 #include <limits>
@@ -24,6 +28,7 @@
 
 #include "tubewatch/arithmetic/embedded_rounding.hpp"
 #include "tubewatch/arithmetic/rounding.hpp"
+#include "tubewatch/arithmetic/upward_window.hpp"
 
 namespace tw = tubewatch;
 
@@ -55,8 +60,7 @@ double oracle(Op op, double x, double y, mpfr_rnd_t rnd) {
 
 bool skip_without_avx512() {
   if (tw::embedded_rounding::kCompiled && tw::embedded_rounding::available()) return false;
-  std::printf("[  SKIPPED ] this CPU (or TUBEWATCH_DISABLE_AVX512) has no AVX-512F: "
-              "embedded_rounding.hpp is not used here\n");
+  std::printf("[  SKIPPED ] this CPU has no AVX-512F: embedded_rounding.hpp is not used here\n");
   return true;
 }
 
@@ -79,11 +83,10 @@ std::vector<double> operands(std::size_t n, std::uint64_t seed) {
   return out;
 }
 
-}  // namespace
-
-TEST(EmbeddedRounding, IsTheTightestDirectedBoundByMpfr) {
-  if (skip_without_avx512()) GTEST_SKIP() << "no AVX-512F";
-  namespace er = tw::embedded_rounding;
+// Runs the two checks on one implementation: `with_ops(f)` calls f(ops) with
+// an object whose add_down, ..., mul_up are the functions under test.
+template <class WithOps>
+void expect_tightest_by_mpfr(WithOps with_ops) {
   const std::vector<double> xs = operands(3000, 1788);
   std::mt19937_64 rng(2026);
   std::size_t failures = 0, cases = 0;
@@ -93,14 +96,18 @@ TEST(EmbeddedRounding, IsTheTightestDirectedBoundByMpfr) {
       double y = xs[rng() % xs.size()];
       if (k == 1) y = -x * (1.0 + std::ldexp(1.0, -52 + static_cast<int>(rng() % 3)));  // cancellation
       if (k == 2) y = x;
-      if (k == 3) y = -x;  // exact zero: -0 rounded down, +0 up (IEEE 754 6.3)
-      const struct {
+      if (k == 3) y = -x;  // exact zero
+      struct Got {
         Op op;
         double down, up;
-      } got[] = {{Op::kAdd, er::add_down(x, y), er::add_up(x, y)},
-                 {Op::kSub, er::sub_down(x, y), er::sub_up(x, y)},
-                 {Op::kMul, er::mul_down(x, y), er::mul_up(x, y)}};
-      for (const auto& g : got) {
+      };
+      Got got[3];
+      with_ops([&](auto& ops) {
+        got[0] = {Op::kAdd, ops.add_down(x, y), ops.add_up(x, y)};
+        got[1] = {Op::kSub, ops.sub_down(x, y), ops.sub_up(x, y)};
+        got[2] = {Op::kMul, ops.mul_down(x, y), ops.mul_up(x, y)};
+      });
+      for (const Got& g : got) {
         ++cases;
         const double d = oracle(g.op, x, y, MPFR_RNDD), u = oracle(g.op, x, y, MPFR_RNDU);
         if (!(g.down == d && g.up == u)) {
@@ -116,9 +123,8 @@ TEST(EmbeddedRounding, IsTheTightestDirectedBoundByMpfr) {
   EXPECT_GE(cases, 70000u);
 }
 
-TEST(EmbeddedRounding, EqualsRoundingHppOrIsTighter) {
-  if (skip_without_avx512()) GTEST_SKIP() << "no AVX-512F";
-  namespace er = tw::embedded_rounding;
+template <class WithOps>
+void expect_rounding_hpp_or_tighter(WithOps with_ops) {
   namespace rd = tw::rounding;
   const std::vector<double> xs = operands(4000, 99);
   std::mt19937_64 rng(7);
@@ -135,18 +141,98 @@ TEST(EmbeddedRounding, EqualsRoundingHppOrIsTighter) {
   for (int k = 0; k < 200000; ++k) {
     const double x = xs[rng() % xs.size()];
     const double y = (k % 5 == 0) ? -x : xs[rng() % xs.size()];
-    count(er::add_down(x, y), rd::add_down(x, y), er::add_up(x, y), rd::add_up(x, y));
-    count(er::sub_down(x, y), rd::sub_down(x, y), er::sub_up(x, y), rd::sub_up(x, y));
-    count(er::mul_down(x, y), rd::mul_down(x, y), er::mul_up(x, y), rd::mul_up(x, y));
+    double r[6];
+    with_ops([&](auto& ops) {
+      r[0] = ops.add_down(x, y), r[1] = ops.add_up(x, y);
+      r[2] = ops.sub_down(x, y), r[3] = ops.sub_up(x, y);
+      r[4] = ops.mul_down(x, y), r[5] = ops.mul_up(x, y);
+    });
+    count(r[0], rd::add_down(x, y), r[1], rd::add_up(x, y));
+    count(r[2], rd::sub_down(x, y), r[3], rd::sub_up(x, y));
+    count(r[4], rd::mul_down(x, y), r[5], rd::mul_up(x, y));
     // Where rounding.hpp is exact (a product at or above kExactTiny, or zero),
     // the two agree exactly.
     const double p = std::fabs(x * y);
     if ((p >= rd::kExactTiny && p <= DBL_MAX) || x == 0.0 || y == 0.0) {
-      ASSERT_EQ(er::mul_down(x, y), rd::mul_down(x, y)) << x << " * " << y;
-      ASSERT_EQ(er::mul_up(x, y), rd::mul_up(x, y)) << x << " * " << y;
+      ASSERT_EQ(r[4], rd::mul_down(x, y)) << x << " * " << y;
+      ASSERT_EQ(r[5], rd::mul_up(x, y)) << x << " * " << y;
     }
   }
   EXPECT_EQ(looser, 0u);
   EXPECT_GT(equal, 500000u);
   EXPECT_GT(tighter, 0u);  // the operands reach rounding.hpp's widening ranges
+}
+
+struct Embedded {
+  static double add_down(double x, double y) { return tw::embedded_rounding::add_down(x, y); }
+  static double add_up(double x, double y) { return tw::embedded_rounding::add_up(x, y); }
+  static double sub_down(double x, double y) { return tw::embedded_rounding::sub_down(x, y); }
+  static double sub_up(double x, double y) { return tw::embedded_rounding::sub_up(x, y); }
+  static double mul_down(double x, double y) { return tw::embedded_rounding::mul_down(x, y); }
+  static double mul_up(double x, double y) { return tw::embedded_rounding::mul_up(x, y); }
+};
+
+auto embedded = [](auto&& f) {
+  Embedded ops;
+  f(ops);
+};
+// One window per call, as the stepper opens one per tick, in a function of
+// its own (upward_window.hpp: no code of the caller may move into it).
+template <class F>
+[[gnu::noinline, gnu::noclone]] void in_window(F& f) {
+  tw::UpwardWindow ops;
+  f(ops);
+}
+auto window = [](auto&& f) { in_window(f); };
+
+bool skip_without_window() {
+  if (tw::UpwardWindow::kCompiled) return false;
+  std::printf("[  SKIPPED ] not x86-64: upward_window.hpp is not used here\n");
+  return true;
+}
+
+}  // namespace
+
+TEST(EmbeddedRounding, IsTheTightestDirectedBoundByMpfr) {
+  if (skip_without_avx512()) GTEST_SKIP() << "no AVX-512F";
+  expect_tightest_by_mpfr(embedded);
+}
+
+TEST(EmbeddedRounding, EqualsRoundingHppOrIsTighter) {
+  if (skip_without_avx512()) GTEST_SKIP() << "no AVX-512F";
+  expect_rounding_hpp_or_tighter(embedded);
+}
+
+TEST(UpwardWindow, IsTheTightestDirectedBoundByMpfr) {
+  if (skip_without_window()) GTEST_SKIP() << "not x86-64";
+  expect_tightest_by_mpfr(window);
+}
+
+TEST(UpwardWindow, EqualsRoundingHppOrIsTighter) {
+  if (skip_without_window()) GTEST_SKIP() << "not x86-64";
+  expect_rounding_hpp_or_tighter(window);
+}
+
+// The window gives back the caller's mode: round to nearest after it (and
+// plain arithmetic rounds to nearest again: 1 + 2^-60 is 1), and any other
+// caller mode comes back unchanged too.
+TEST(UpwardWindow, RestoresTheCallersRoundingMode) {
+  if (skip_without_window()) GTEST_SKIP() << "not x86-64";
+  volatile double one = 1.0, tiny = 0x1p-60;
+  {
+    tw::UpwardWindow w;
+    EXPECT_GT(w.add_up(one, tiny), 1.0);
+    EXPECT_EQ(w.add_down(one, tiny), 1.0);
+  }
+  EXPECT_EQ(std::fegetround(), FE_TONEAREST);
+  EXPECT_EQ(one + tiny, 1.0);
+  for (int mode : {FE_DOWNWARD, FE_UPWARD, FE_TOWARDZERO}) {
+    ASSERT_EQ(std::fesetround(mode), 0);
+    {
+      tw::UpwardWindow w;
+      EXPECT_GT(w.add_up(one, tiny), 1.0);
+    }
+    EXPECT_EQ(std::fegetround(), mode);
+    std::fesetround(FE_TONEAREST);
+  }
 }
