@@ -102,6 +102,11 @@ add_executable(tubewatch_cli ${cli_srcs})
 set_target_properties(tubewatch_cli PROPERTIES OUTPUT_NAME tubewatch
                       RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(tubewatch_cli PRIVATE tubewatch CLI11::CLI11)
+# One translation unit for the whole program: CLI11 (header-only in Debian 12)
+# costs some 10 s per file that uses it in Release and 35-80 s under the
+# sanitizers, most of the CLI's build time; compiled once, it is paid once.
+# The subcommand files keep distinct names in their anonymous namespaces.
+set_target_properties(tubewatch_cli PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
 target_compile_definitions(tubewatch_cli PRIVATE
   TUBEWATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -12,7 +12,11 @@ dir=build
 opts=(-DCMAKE_BUILD_TYPE=Release)
 if [[ "${1:-}" == "--sanitize" ]]; then
   dir=build-asan
-  opts=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DTUBEWATCH_SANITIZE=ON -DTUBEWATCH_BUILD_BENCH=OFF)
+  # -O1 -g1 (function names and line tables for the sanitizers' stack traces):
+  # the sanitizers' instrumentation at -O2 -g more than doubles the build time,
+  # which dominates the CI run.
+  opts=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
+        -DTUBEWATCH_SANITIZE=ON -DTUBEWATCH_BUILD_BENCH=OFF)
 fi
 cmake -S . -B "$dir" "${opts[@]}" >/dev/null
 cmake --build "$dir" -j2

@@ -64,7 +64,7 @@ void run_demo_command(DemoOptions& o) {
   std::cout << std::setprecision(3) << "runtime " << r.runtime_s << " s\n";
 }
 
-const Registration reg{
+const Registration register_demo{
     {100, "demo", "Plan, fly, identify, monitor and report on the built-in U2IS scenario",
      [](CLI::App& sub) {
        auto o = std::make_shared<DemoOptions>();

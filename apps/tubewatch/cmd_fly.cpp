@@ -101,7 +101,7 @@ void run_fly(const FlyOptions& o) {
   }
 }
 
-const Registration reg{
+const Registration register_fly{
     {30, "fly", "Fly a path in the flight simulator with the PI controller (writes a flight log CSV)",
      [](CLI::App& sub) {
        auto o = std::make_shared<FlyOptions>();

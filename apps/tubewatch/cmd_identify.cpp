@@ -165,7 +165,7 @@ void run_identify(const IdentifyOptions& o) {
   }
 }
 
-const Registration reg{{45, "identify",
+const Registration register_identify{{45, "identify",
                         "Find the tightest model with c_sub = 1 on flight logs (open loop) and write it",
                         [](CLI::App& sub) {
                           auto o = std::make_shared<IdentifyOptions>();

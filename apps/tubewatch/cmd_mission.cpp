@@ -79,7 +79,7 @@ void run(const MissionOptions& o) {
             << r.duration_s << " s\n";
 }
 
-const Registration reg{
+const Registration register_mission{
     {60, "mission", "Plan, fly and monitor online in the simulator, replanning when a collision becomes possible",
      [](CLI::App& sub) {
        auto o = std::make_shared<MissionOptions>();

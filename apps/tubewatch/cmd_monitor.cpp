@@ -186,7 +186,7 @@ void run_monitor(const MonitorOptions& o) {
   if (!report_path.empty()) std::cout << "report: " << report_path << '\n';
 }
 
-const Registration reg{{40, "monitor", "Monitor a flight log with guaranteed tubes (the paper's scores)",
+const Registration register_monitor{{40, "monitor", "Monitor a flight log with guaranteed tubes (the paper's scores)",
                         [](CLI::App& sub) {
                           auto o = std::make_shared<MonitorOptions>();
                           sub.add_option("--log", o->log, "Flight log (tubewatch CSV or the authors' command.txt)")

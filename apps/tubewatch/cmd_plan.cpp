@@ -68,7 +68,7 @@ void run_plan(const PlanOptions& o) {
   }
 }
 
-const Registration reg{{20, "plan", "Plan a collision-free path with RRT or RRT* (writes x,y,z CSV)",
+const Registration register_plan{{20, "plan", "Plan a collision-free path with RRT or RRT* (writes x,y,z CSV)",
                         [](CLI::App& sub) {
                           auto o = std::make_shared<PlanOptions>();
                           sub.add_option("--scene", o->scene, "Scene YAML (default: the built-in U2IS arena)")

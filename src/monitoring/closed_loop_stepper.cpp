@@ -419,7 +419,12 @@ PositionBox ClosedLoopStepper::tick_monotone(Branch& br, const Interval& dt) con
 // The same tick with the instruction's own directed rounding. target("avx512f")
 // lets the compiler use the EVEX encoding for the rest of the function too; it
 // is called only when embedded_rounding::available() (the constructor).
-[[gnu::target("avx512f")]] PositionBox ClosedLoopStepper::tick_monotone_evex(Branch& br, const Interval& dt) const {
+#if defined(__x86_64__)
+#define TUBEWATCH_TARGET_AVX512F [[gnu::target("avx512f")]]
+#else
+#define TUBEWATCH_TARGET_AVX512F
+#endif
+TUBEWATCH_TARGET_AVX512F PositionBox ClosedLoopStepper::tick_monotone_evex(Branch& br, const Interval& dt) const {
   EmbeddedRounding ops;
   return tick_monotone_with(ops, br, dt);
 }
