@@ -605,17 +605,18 @@ void ClosedLoopStepper::switch_waypoints() {
       thresholds(br.next, &br.next_possibly_below, &br.next_certainly_below);
       br.has_next = true;
     }
-    Branch switched = br;
-    switched.tracker = br.next;
-    switched.possibly_below = br.next_possibly_below;
-    switched.certainly_below = br.next_certainly_below;
-    switched.has_next = false;
-    switched.pi = PiState<Interval>{};
-    if (certainly) {
-      branches_[b] = switched;
-    } else {
-      branches_.push_back(switched);
-    }
+    // The switched branch: br with the next tracker state, its thresholds and
+    // the integral reset. "Certainly" replaces br by it (done in place);
+    // "possibly" adds it after the others (a copy of br, then changed: no
+    // reallocation, the constructor reserved room for a switch of every
+    // branch, so br stays valid). A Branch is some 600 bytes (the lag model's
+    // propagator), so each copy saved counts at this rate.
+    Branch& sw = certainly ? br : branches_.emplace_back(br);
+    sw.tracker = sw.next;
+    sw.possibly_below = sw.next_possibly_below;
+    sw.certainly_below = sw.next_certainly_below;
+    sw.has_next = false;
+    sw.pi = PiState<Interval>{};
   }
 }
 
