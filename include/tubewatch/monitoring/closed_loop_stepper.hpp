@@ -22,12 +22,13 @@
 // branches are merged in place. A stepper is meant to be reused: reset() starts a
 // new tube without allocating.
 //
-// Speed (issue 5: 2393 tubes of 1 s in < 0.25 s). The affine model with ki = 0
+// Speed (issue 5: 2393 tubes of 1 s in < 0.25 s; 64-81 ms now, 315-322 ms on the
+// branchless path). The affine model with ki = 0
 // and the monotone condition of closed_loop_tube.hpp is the common case; its
 // tick (tick_monotone) computes only the bounds the result uses: the lower
 // bound of the lower corner's image and the upper bound of the upper corner's,
 // each by the same sequence of outward-rounded operations as the Interval
-// expression it replaces (so the boxes are the same doubles, proved operation
+// expression it replaces (so the boxes are the same values, proved operation
 // by operation in closed_loop_stepper.cpp and checked against the pre-change
 // implementation by tests/monitoring/test_closed_loop_regression.cpp). With
 // ki = 0 the integral term never enters the command (pi_controller.hpp leaves it
@@ -35,9 +36,12 @@
 // and "certainly" from a round-to-nearest estimate of the squared distance when
 // it is far (by a proved error bound) from the thresholds, and from the exact
 // outward-rounded bounds otherwise; the state a switch leads to is computed
-// once per branch. The rounding steps have no data-dependent branch
-// (branchless_rounding.hpp), and the two hot functions are compiled twice,
-// with and without FMA (chosen at load time). Every other case (lag model,
+// once per branch. The tick's rounded operations come from the hardware
+// where it can (TickRounding below: AVX-512's per-instruction rounding, or the
+// SSE rounding mode set upward for the tick), else from round-to-nearest with
+// a branch-free one-ulp step (branchless_rounding.hpp; that function and the
+// switching test are compiled with and without FMA, chosen at load time); the
+// three give the same boxes (docs/monitor-speed.md). Every other case (lag model,
 // ki > 0, the non-monotone tick, a finished branch, non-finite bounds) runs the
 // general tick, the original code.
 #include <cstddef>
