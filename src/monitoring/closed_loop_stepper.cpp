@@ -16,9 +16,10 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <mutex>
-#include <cmath>
 #include <string>
 
 #include "tubewatch/core/error.hpp"
@@ -69,8 +70,9 @@ bool finite_box(const PositionBox& b) noexcept {
 
 bool finite_point(Vec3 p) noexcept { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
 
-// The two sets of rounded operations the monotone tick is compiled with
-// (tick_monotone_with<R>). Both give the bounds rounding.hpp gives, as values,
+// The rounded operations the monotone tick is compiled with
+// (tick_monotone_with<R>; the third set, WindowRounding, is below). Each gives
+// the bounds rounding.hpp gives, as values,
 // for the tick's operands (finite, moderate: the preconditions of
 // tick_monotone): PortableRounding bit for bit on every input
 // (branchless_rounding.hpp); EmbeddedRounding by the instruction's own
@@ -452,9 +454,17 @@ void read_environment() {
     if (v == nullptr) return;
     const std::string s(v);
     TickRounding r = TickRounding::kAuto;
-    if (s == "avx512") r = TickRounding::kEmbedded;
-    if (s == "mxcsr") r = TickRounding::kUpwardWindow;
-    if (s == "branchless") r = TickRounding::kBranchless;
+    if (s == "avx512") {
+      r = TickRounding::kEmbedded;
+    } else if (s == "mxcsr") {
+      r = TickRounding::kUpwardWindow;
+    } else if (s == "branchless") {
+      r = TickRounding::kBranchless;
+    } else if (s != "auto" && !s.empty()) {
+      // A typo must not pass for a measurement of the path it meant.
+      std::fprintf(stderr, "tubewatch: TUBEWATCH_TICK_ROUNDING=%s is not auto, avx512, mxcsr or branchless; using auto\n",
+                   s.c_str());
+    }
     TickRounding expected = TickRounding::kAuto;
     g_tick_rounding.compare_exchange_strong(expected, r);
   });
