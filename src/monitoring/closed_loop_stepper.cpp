@@ -21,6 +21,7 @@
 #include <cstdlib>
 #include <mutex>
 #include <string>
+#include <type_traits>
 
 #include "tubewatch/core/error.hpp"
 #include "tubewatch/arithmetic/branchless_rounding.hpp"
@@ -71,18 +72,17 @@ bool finite_box(const PositionBox& b) noexcept {
 bool finite_point(Vec3 p) noexcept { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
 
 // The rounded operations the monotone tick is compiled with
-// (tick_monotone_with<R>; the third set, WindowRounding, is below). Each gives
-// the bounds rounding.hpp gives, as values,
-// for the tick's operands (finite, moderate: the preconditions of
-// tick_monotone): PortableRounding bit for bit on every input
-// (branchless_rounding.hpp); EmbeddedRounding by the instruction's own
-// directed rounding (embedded_rounding.hpp: the same values except, for
-// products below 2^-960 or sums near DBL_MAX, tighter bounds that are still
-// bounds; the sign of a zero may differ, which no operation below depends on:
-// comparisons, min and max see -0 == +0, and a zero factor or addend gives a
-// zero product or an unchanged sum either way).
+// (tick_monotone_with(ops, ...)): PortableRounding below, EmbeddedRounding
+// (embedded_rounding.hpp) and UpwardWindow (upward_window.hpp). Each gives the
+// bounds rounding.hpp gives, as values, for the tick's operands (finite,
+// moderate: the preconditions of tick_monotone): PortableRounding bit for bit
+// on every input (branchless_rounding.hpp); the other two by the hardware's
+// own directed rounding (the same values except, for products below 2^-960
+// or sums near DBL_MAX, tighter bounds that are still bounds; the sign of a
+// zero may differ, which no operation below depends on: comparisons, min and
+// max see -0 == +0, and a zero factor or addend gives a zero product or an
+// unchanged sum either way).
 struct PortableRounding {
-  static constexpr bool kWindow = false;
   [[gnu::always_inline]] static double add_down(double x, double y) noexcept { return branchless::add_down(x, y); }
   [[gnu::always_inline]] static double add_up(double x, double y) noexcept { return branchless::add_up(x, y); }
   [[gnu::always_inline]] static double sub_down(double x, double y) noexcept { return branchless::sub_down(x, y); }
@@ -90,23 +90,13 @@ struct PortableRounding {
   [[gnu::always_inline]] static double mul_down(double x, double y) noexcept { return branchless::mul_down(x, y); }
   [[gnu::always_inline]] static double mul_up(double x, double y) noexcept { return branchless::mul_up(x, y); }
 };
-struct EmbeddedRounding {
-  static constexpr bool kWindow = false;
-  [[gnu::always_inline]] static double add_down(double x, double y) noexcept { return embedded_rounding::add_down(x, y); }
-  [[gnu::always_inline]] static double add_up(double x, double y) noexcept { return embedded_rounding::add_up(x, y); }
-  [[gnu::always_inline]] static double sub_down(double x, double y) noexcept { return embedded_rounding::sub_down(x, y); }
-  [[gnu::always_inline]] static double sub_up(double x, double y) noexcept { return embedded_rounding::sub_up(x, y); }
-  [[gnu::always_inline]] static double mul_down(double x, double y) noexcept { return embedded_rounding::mul_down(x, y); }
-  [[gnu::always_inline]] static double mul_up(double x, double y) noexcept { return embedded_rounding::mul_up(x, y); }
-};
 
-// The window's operations (upward_window.hpp). In a window every plain
-// floating-point operation that rounds would round upward: tick_monotone_with
-// does none on this path (kWindow: comparisons, std::min/max, negation and
-// Interval's bound constructor and hull only, all exact in any mode).
-struct WindowRounding : UpwardWindow {
-  static constexpr bool kWindow = true;
-};
+// In an UpwardWindow every plain floating-point operation that rounds would
+// round upward: tick_monotone_with does none there (comparisons, std::min/max,
+// negation and Interval's bound constructor and hull only, all exact in any
+// mode), and leaves out the cross-axis terms, which are Interval arithmetic.
+template <class R>
+inline constexpr bool kInWindow = std::is_same_v<R, UpwardWindow>;
 
 // The lower bound of Interval [a, b] * [c, d] (non-empty operands), the same
 // case analysis and the same mul_down calls as operator* in interval.hpp.
@@ -377,7 +367,7 @@ PositionBox ClosedLoopStepper::tick_monotone_with(R& ops, Branch& br, const Inte
   IntervalVector3 u_box{};
   // (The window path is for per-axis alpha only: its cross terms would be
   // Interval arithmetic, which rounds to nearest.)
-  if (!R::kWindow && !a.diagonal) {
+  if (!kInWindow<R> && !a.diagonal) {
     // The command over the whole noisy box, as tick()'s pi_step<Interval> (the
     // integral term left out: ki = 0).
     const Interval lo(-s), hi(s);
@@ -394,7 +384,7 @@ PositionBox ClosedLoopStepper::tick_monotone_with(R& ops, Branch& br, const Inte
     const Interval& alpha = a.alpha[i][i];
     double v_lo = ops.add_down(lower_product(alpha.lb(), alpha.ub(), law, x_lo), a.beta[i].lb());
     double v_hi = ops.add_up(upper_product(alpha.lb(), alpha.ub(), law, x_hi), a.beta[i].ub());
-    if (!R::kWindow && !a.diagonal) {
+    if (!kInWindow<R> && !a.diagonal) {
       Interval cross(0.0);
       for (std::size_t j = 0; j < 3; ++j) {
         if (j != i) cross += a.alpha[i][j] * u_box[j];
@@ -420,7 +410,7 @@ PositionBox ClosedLoopStepper::tick_monotone(Branch& br, const Interval& dt) con
 
 // The same tick with the instruction's own directed rounding. target("avx512f")
 // lets the compiler use the EVEX encoding for the rest of the function too; it
-// is called only when embedded_rounding::available() (the constructor).
+// is called only when EmbeddedRounding::available() (the constructor).
 #if defined(__x86_64__)
 #define TUBEWATCH_TARGET_AVX512F [[gnu::target("avx512f")]]
 #else
@@ -438,7 +428,7 @@ TUBEWATCH_TARGET_AVX512F PositionBox ClosedLoopStepper::tick_monotone_evex(Branc
 // the caller can be scheduled inside it (upward_window.hpp).
 [[gnu::noinline, gnu::noclone]] PositionBox ClosedLoopStepper::tick_monotone_window(Branch& br,
                                                                                  const Interval& dt) const {
-  WindowRounding ops;
+  UpwardWindow ops;
   return tick_monotone_with(ops, br, dt);
 }
 
@@ -480,7 +470,7 @@ void set_tick_rounding(TickRounding choice) noexcept {
 TickRounding tick_rounding_in_use() noexcept {
   read_environment();
   const TickRounding r = g_tick_rounding.load();
-  const bool evex = embedded_rounding::kCompiled && embedded_rounding::available();
+  const bool evex = EmbeddedRounding::kCompiled && EmbeddedRounding::available();
   switch (r) {
     case TickRounding::kAuto:
       if (evex) return TickRounding::kEmbedded;

@@ -59,7 +59,7 @@ double oracle(Op op, double x, double y, mpfr_rnd_t rnd) {
 }
 
 bool skip_without_avx512() {
-  if (tw::embedded_rounding::kCompiled && tw::embedded_rounding::available()) return false;
+  if (tw::EmbeddedRounding::kCompiled && tw::EmbeddedRounding::available()) return false;
   std::printf("[  SKIPPED ] this CPU has no AVX-512F: embedded_rounding.hpp is not used here\n");
   return true;
 }
@@ -163,17 +163,9 @@ void expect_rounding_hpp_or_tighter(WithOps with_ops) {
   EXPECT_GT(tighter, 0u);  // the operands reach rounding.hpp's widening ranges
 }
 
-struct Embedded {
-  static double add_down(double x, double y) { return tw::embedded_rounding::add_down(x, y); }
-  static double add_up(double x, double y) { return tw::embedded_rounding::add_up(x, y); }
-  static double sub_down(double x, double y) { return tw::embedded_rounding::sub_down(x, y); }
-  static double sub_up(double x, double y) { return tw::embedded_rounding::sub_up(x, y); }
-  static double mul_down(double x, double y) { return tw::embedded_rounding::mul_down(x, y); }
-  static double mul_up(double x, double y) { return tw::embedded_rounding::mul_up(x, y); }
-};
 
 auto embedded = [](auto&& f) {
-  Embedded ops;
+  tw::EmbeddedRounding ops;
   f(ops);
 };
 // One window per call, as the stepper opens one per tick, in a function of

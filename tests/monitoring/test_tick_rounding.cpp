@@ -26,7 +26,7 @@ struct RestoreChoice {
 
 TEST(TickRounding, EachRequestResolvesToAPathThisCpuHas) {
   RestoreChoice restore;
-  const bool evex = embedded_rounding::kCompiled && embedded_rounding::available();
+  const bool evex = EmbeddedRounding::kCompiled && EmbeddedRounding::available();
   const bool window = UpwardWindow::kCompiled;
 
   set_tick_rounding(TickRounding::kBranchless);

@@ -39,66 +39,71 @@
 // names are rounding.hpp's functions.
 #include "tubewatch/arithmetic/rounding.hpp"
 
-namespace tubewatch::embedded_rounding {
+namespace tubewatch {
 
+/// The six directed operations as static members, the shape UpwardWindow and
+/// the closed-loop stepper's operation sets share (closed_loop_stepper.cpp
+/// instantiates its tick with this type directly).
+struct EmbeddedRounding {
 #if defined(__x86_64__) && defined(__GNUC__)
-inline constexpr bool kCompiled = true;
+  static constexpr bool kCompiled = true;
 
-/// True when the CPU has AVX-512F (asked once).
-inline bool available() noexcept {
-  static const bool ok = [] {
-    __builtin_cpu_init();
-    return __builtin_cpu_supports("avx512f") != 0;
-  }();
-  return ok;
-}
+  /// True when the CPU has AVX-512F (asked once).
+  static bool available() noexcept {
+    static const bool ok = [] {
+      __builtin_cpu_init();
+      return __builtin_cpu_supports("avx512f") != 0;
+    }();
+    return ok;
+  }
 
-// Each asm is a pure function of its operands (not volatile: the compiler may
-// share or drop it like any arithmetic), and opaque, so no constant folding in
-// round-to-nearest can replace it. AT&T order: `op {rc}, src2, src1, dst`
-// computes dst = src1 op src2; "%{" is a brace (a bare one would start
-// GCC's dialect alternatives).
-[[gnu::always_inline]] inline double add_down(double x, double y) noexcept {
-  double r;
-  asm("vaddsd %{rd-sae%}, %2, %1, %0" : "=v"(r) : "v"(x), "v"(y));
-  return r;
-}
-[[gnu::always_inline]] inline double add_up(double x, double y) noexcept {
-  double r;
-  asm("vaddsd %{ru-sae%}, %2, %1, %0" : "=v"(r) : "v"(x), "v"(y));
-  return r;
-}
-[[gnu::always_inline]] inline double sub_down(double x, double y) noexcept {
-  double r;
-  asm("vsubsd %{rd-sae%}, %2, %1, %0" : "=v"(r) : "v"(x), "v"(y));
-  return r;
-}
-[[gnu::always_inline]] inline double sub_up(double x, double y) noexcept {
-  double r;
-  asm("vsubsd %{ru-sae%}, %2, %1, %0" : "=v"(r) : "v"(x), "v"(y));
-  return r;
-}
-[[gnu::always_inline]] inline double mul_down(double x, double y) noexcept {
-  double r;
-  asm("vmulsd %{rd-sae%}, %2, %1, %0" : "=v"(r) : "v"(x), "v"(y));
-  return r;
-}
-[[gnu::always_inline]] inline double mul_up(double x, double y) noexcept {
-  double r;
-  asm("vmulsd %{ru-sae%}, %2, %1, %0" : "=v"(r) : "v"(x), "v"(y));
-  return r;
-}
+  // Each asm is a pure function of its operands (not volatile: the compiler may
+  // share or drop it like any arithmetic), and opaque, so no constant folding in
+  // round-to-nearest can replace it. AT&T order: `op {rc}, src2, src1, dst`
+  // computes dst = src1 op src2; "%{" is a brace (a bare one would start
+  // GCC's dialect alternatives).
+  [[gnu::always_inline]] static double add_down(double x, double y) noexcept {
+    double r;
+    asm("vaddsd %{rd-sae%}, %2, %1, %0" : "=v"(r) : "v"(x), "v"(y));
+    return r;
+  }
+  [[gnu::always_inline]] static double add_up(double x, double y) noexcept {
+    double r;
+    asm("vaddsd %{ru-sae%}, %2, %1, %0" : "=v"(r) : "v"(x), "v"(y));
+    return r;
+  }
+  [[gnu::always_inline]] static double sub_down(double x, double y) noexcept {
+    double r;
+    asm("vsubsd %{rd-sae%}, %2, %1, %0" : "=v"(r) : "v"(x), "v"(y));
+    return r;
+  }
+  [[gnu::always_inline]] static double sub_up(double x, double y) noexcept {
+    double r;
+    asm("vsubsd %{ru-sae%}, %2, %1, %0" : "=v"(r) : "v"(x), "v"(y));
+    return r;
+  }
+  [[gnu::always_inline]] static double mul_down(double x, double y) noexcept {
+    double r;
+    asm("vmulsd %{rd-sae%}, %2, %1, %0" : "=v"(r) : "v"(x), "v"(y));
+    return r;
+  }
+  [[gnu::always_inline]] static double mul_up(double x, double y) noexcept {
+    double r;
+    asm("vmulsd %{ru-sae%}, %2, %1, %0" : "=v"(r) : "v"(x), "v"(y));
+    return r;
+  }
 #else
-inline constexpr bool kCompiled = false;
-inline bool available() noexcept { return false; }
-// Elsewhere: rounding.hpp's functions under the same names (never faster;
-// available() keeps callers on their portable path).
-using rounding::add_down;
-using rounding::add_up;
-using rounding::mul_down;
-using rounding::mul_up;
-using rounding::sub_down;
-using rounding::sub_up;
+  // Elsewhere: rounding.hpp's functions under the same names (never faster;
+  // available() keeps callers on their portable path).
+  static constexpr bool kCompiled = false;
+  static bool available() noexcept { return false; }
+  static double add_down(double x, double y) noexcept { return rounding::add_down(x, y); }
+  static double add_up(double x, double y) noexcept { return rounding::add_up(x, y); }
+  static double sub_down(double x, double y) noexcept { return rounding::sub_down(x, y); }
+  static double sub_up(double x, double y) noexcept { return rounding::sub_up(x, y); }
+  static double mul_down(double x, double y) noexcept { return rounding::mul_down(x, y); }
+  static double mul_up(double x, double y) noexcept { return rounding::mul_up(x, y); }
 #endif
+};
 
-}  // namespace tubewatch::embedded_rounding
+}  // namespace tubewatch
