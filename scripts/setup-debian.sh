@@ -13,6 +13,10 @@ packages=(
   libmpfi-dev libmpfr-dev libgmp-dev     # test oracles (MPFI at 256 bits)
   libboost-dev                           # Boost.Interval: benchmark anchor only
   libompl-dev                            # OMPL: benchmark anchor only
+  # ... whose CMake config (/usr/share/ompl/cmake/omplConfig.cmake) names
+  # libboost_{serialization,filesystem,system}.so, shipped by these and not
+  # pulled in by libompl-dev (bench/CMakeLists.txt leaves OMPL out without them)
+  libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
 )
 ros_packages=(                           # ROS 1 (ros_comm 1.15) as Debian 12 ships it
   libroscpp-dev librosbag-dev librosbag-storage-dev        # C++: roscpp, rosbag's C++ API
