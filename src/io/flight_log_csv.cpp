@@ -14,6 +14,7 @@
 #include <system_error>
 #include <vector>
 
+#include "tubewatch/core/bad_input.hpp"
 #include "tubewatch/core/error.hpp"
 
 namespace tubewatch {
@@ -27,6 +28,21 @@ constexpr std::array<std::string_view, kColumnCount> kColumnNames = {
     "t", "x", "y", "z", "ux", "uy", "uz", "wx", "wy", "wz", "wp_index", "true_x", "true_y", "true_z"};
 // The authors' headerless order: ux,uy,uz,x,y,z,wx,wy,wz,wp_index,t.
 constexpr std::array<int, 11> kAuthorsOrder = {kUx, kUy, kUz, kX, kY, kZ, kWx, kWy, kWz, kWpIndex, kT};
+
+// The physical range of a column (bad_input.hpp) and what it is called in a message.
+struct Range {
+  double limit;
+  const char* what;
+};
+Range range_of(int role) {
+  switch (role) {
+    case kT: return {kMaxAbsTime, "a time beyond +/-1e7 s"};
+    case kUx: case kUy: case kUz: return {kMaxAbsCommand, "a command beyond +/-100"};
+    case kWx: case kWy: case kWz: return {kMaxAbsPosition, "a way point beyond +/-10 km (1e4 m)"};
+    case kWpIndex: return {std::numeric_limits<double>::infinity(), ""};  // checked as an int below
+    default: return {kMaxAbsPosition, "a position beyond +/-10 km (1e4 m)"};
+  }
+}
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -115,11 +131,13 @@ class Reader {
       for (int c = 0; c < kColumnCount; ++c) {
         if (kColumnNames[static_cast<std::size_t>(c)] == f) role = c;
       }
+      // The field is the column's name as written, escaped and cut (bad_input.hpp):
+      // a file of random bytes reads as a header of unknown columns.
       if (role < 0) {
-        fail(std::string(f), "unknown column (expected t,x,y,z,ux,uy,uz,wx,wy,wz,wp_index"
+        fail(escape_text(f), "unknown column (expected t,x,y,z,ux,uy,uz,wx,wy,wz,wp_index"
                              "[,true_x,true_y,true_z])");
       }
-      if (seen[static_cast<std::size_t>(role)]) fail(std::string(f), "column appears twice");
+      if (seen[static_cast<std::size_t>(role)]) fail(escape_text(f), "column appears twice");
       seen[static_cast<std::size_t>(role)] = true;
       layout_.push_back(role);
     }
@@ -154,8 +172,10 @@ class Reader {
       const int role = layout_[i];
       const std::string name(kColumnNames[static_cast<std::size_t>(role)]);
       const std::optional<double> x = parse_number(fields[i]);
-      if (!x) fail(name, "not a number: '" + std::string(fields[i]) + "'");
-      if (!std::isfinite(*x)) fail(name, "not a finite number: '" + std::string(fields[i]) + "'");
+      if (!x) fail(name, "not a number: " + quote_text(fields[i]));
+      if (!std::isfinite(*x)) fail(name, "not a finite number: " + quote_text(fields[i]));
+      const Range r = range_of(role);
+      if (!(std::fabs(*x) <= r.limit)) fail(name, quote_text(fields[i]) + " is " + r.what);
       v[static_cast<std::size_t>(role)] = *x;
     }
     FlightSample s;

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <string>
 
+#include "tubewatch/core/bad_input.hpp"
 #include "tubewatch/core/error.hpp"
 
 namespace tubewatch {
@@ -44,7 +45,7 @@ std::vector<Vec3> read_path_csv(const std::filesystem::path& file) {
       for (char c : line) {
         if (c != ' ') h += c;
       }
-      if (h != "x,y,z") throw InputError({name, lineno, "header"}, "expected the header 'x,y,z', got '" + line + "'");
+      if (h != "x,y,z") throw InputError({name, lineno, "header"}, "expected the header 'x,y,z', got " + quote_text(line));
       header = true;
       continue;
     }
@@ -70,9 +71,13 @@ std::vector<Vec3> read_path_csv(const std::filesystem::path& file) {
       if (first != last && *first == '+') ++first;
       const auto r = std::from_chars(first, last, v[k]);
       if (r.ec != std::errc() || r.ptr != last || first == last) {
-        throw InputError({name, lineno, fields[k]}, "not a number: '" + cell + "'");
+        throw InputError({name, lineno, fields[k]}, "not a number: " + quote_text(cell));
       }
-      if (!std::isfinite(v[k])) throw InputError({name, lineno, fields[k]}, "not a finite number: '" + cell + "'");
+      if (!std::isfinite(v[k])) throw InputError({name, lineno, fields[k]}, "not a finite number: " + quote_text(cell));
+      if (!(std::fabs(v[k]) <= kMaxAbsPosition)) {
+        throw InputError({name, lineno, fields[k]},
+                         quote_text(cell) + " is a way point beyond +/-10 km (1e4 m)");
+      }
     }
     path.push_back({v[0], v[1], v[2]});
   }

@@ -98,8 +98,9 @@ TEST(FlightLogCsv, RandomLogsWithTruthRoundTripBitExactThroughAFile) {
     FlightSample s;
     t += std::ldexp(1.0, -20) + std::fabs(u(rng)) * 1e-3;
     s.t = t;
-    s.position = {u(rng), u(rng) * 1e-9, u(rng) * 1e17};
-    s.command = {u(rng), std::nextafter(0.1, 1.0), -0.0};
+    // Magnitudes from 1e-9 to the physical limits (10 km, commands 100).
+    s.position = {u(rng), u(rng) * 1e-9, u(rng) * 10.0};
+    s.command = {u(rng) * 0.1, std::nextafter(0.1, 1.0), -0.0};
     s.waypoint = {u(rng), u(rng), u(rng)};
     s.waypoint_index = static_cast<int>(rng() % 50);
     s.truth = Vec3{u(rng), 5e-324, -u(rng)};

@@ -15,10 +15,13 @@
 //    detected when the first line is all numbers.
 //
 // Every row is checked: the column count, every field a finite number (no NaN, no
-// inf), wp_index an integer, t strictly increasing (a repeated or earlier time is an
-// error). Blank lines (and a trailing '\r' of CRLF files) are ignored. The first bad
-// row throws InputError naming the file, the 1-based line and the column; nothing
-// partial is ever returned. An input with no data row is an error too.
+// inf) within its physical range (core/bad_input.hpp: positions, true positions and
+// way points within +/-10 km, commands within +/-100, |t| <= 1e7 s), wp_index an
+// integer, t strictly increasing (a repeated or earlier time is an error). Blank
+// lines (and a trailing '\r' of CRLF files) are ignored. The first bad row throws
+// InputError naming the file, the 1-based line and the column; nothing partial is
+// ever returned. An input with no data row is an error too. A message quotes at
+// most 60 characters of the offending text, non-printable bytes escaped (\x07).
 #include <filesystem>
 #include <iosfwd>
 #include <string>

@@ -10,8 +10,10 @@
 namespace tubewatch {
 
 /// Reads a path CSV. Throws InputError with the file, the line and the field on
-/// a missing or wrong header, a wrong column count, a non-number or a
-/// non-finite value, and on an empty path.
+/// a missing or wrong header, a wrong column count, a non-number, a non-finite
+/// value or a way point beyond +/-10 km (core/bad_input.hpp), and on an empty
+/// path. A message quotes at most 60 characters of the offending text,
+/// non-printable bytes escaped.
 std::vector<Vec3> read_path_csv(const std::filesystem::path& file);
 
 /// Writes `path` as a path CSV (shortest round-trip numbers). Throws InputError
