@@ -15,6 +15,7 @@
 #include "tubewatch/scene/default_scene.hpp"
 #include "tubewatch/scene/scene_checker.hpp"
 #include "tubewatch/scene/scene_file.hpp"
+#include "tubewatch/simulation/domain_randomization.hpp"
 #include "tubewatch/simulation/flight_simulator.hpp"
 #include "tubewatch/simulation/flight_summary.hpp"
 
@@ -27,6 +28,7 @@ struct FlyOptions {
   std::uint64_t seed = 1;
   std::string out;
   bool json = false;
+  bool randomize = false;
   std::string planner = "rrtstar";
   std::size_t iterations = PlannerSettings{}.max_iterations;
   PiSettings pi;
@@ -65,6 +67,9 @@ void run_fly(const FlyOptions& o) {
 
   SimulatorSettings sim = o.sim;
   sim.seed = o.seed;
+  // Domain randomisation draws this flight's dynamics, wind bounds and noise from the
+  // seed; an explicit --wind, --gusts, --noise or --latency below still fixes its value.
+  if (o.randomize) sim = randomize_settings(sim, o.seed);
   if (o.wind) sim.wind.steady_max = *o.wind;
   if (o.gusts) sim.wind.gust_max = *o.gusts;
   if (o.noise) sim.mocap.noise = *o.noise;
@@ -97,6 +102,16 @@ void run_fly(const FlyOptions& o) {
                            sim.wind.vertical_scale * (sim.wind.steady_max + sim.wind.gust_max)};
     j["mocap_noise_m"] = sim.mocap.noise;
     j["latency_s"] = sim.dynamics.latency_s;
+    if (o.randomize) {
+      const DrawnParameters p = drawn_parameters(sim);
+      j["randomized"] = {{"gains", p.gain},
+                         {"taus_s", p.tau},
+                         {"latency_s", p.latency_s},
+                         {"yaw_offset_deg", p.yaw_offset_deg},
+                         {"wind_steady_max_mps", p.wind_steady_max_mps},
+                         {"wind_gust_max_mps", p.wind_gust_max_mps},
+                         {"mocap_noise_m", p.mocap_noise_m}};
+    }
     std::cout << j.dump(2) << '\n';
   }
 }
@@ -112,6 +127,10 @@ const Registration register_fly{
        sub.add_option("--seed", o->seed, "Seed of the simulation (and of the planner)")->capture_default_str();
        sub.add_option("--out", o->out, "Flight log CSV to write")->required();
        sub.add_flag("--json", o->json, "Print a JSON summary on stdout");
+       sub.add_flag("--randomize", o->randomize,
+                    "Domain randomisation: draw the gains, taus, latency, yaw offset, wind bounds and "
+                    "mocap noise from --seed (docs/simulator.md); --wind, --gusts, --noise, --latency "
+                    "still fix theirs");
        sub.add_option("--planner", o->planner, "Planner when no --path: rrt or rrtstar")
            ->check(CLI::IsMember({"rrt", "rrtstar"}))
            ->capture_default_str();
