@@ -1,12 +1,17 @@
 // `tubewatch monitor`: tubes along a flight log, verdicts and the paper's scores.
-// Thin: parses options, loads inputs, calls monitor_flight (monitoring/monitor.hpp).
+// Thin: parses options, loads inputs, calls monitor_flight (monitoring/monitor.hpp),
+// or with --online replay_online (monitoring/online_replay.hpp): the log fed to the
+// OnlineMonitor sample by sample, its events, counts and latency per update.
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "command.hpp"
@@ -15,7 +20,9 @@
 #include "tubewatch/io/flight_log_csv.hpp"
 #include "tubewatch/io/model_file.hpp"
 #include "tubewatch/io/path_csv.hpp"
+#include "tubewatch/monitoring/identify.hpp"
 #include "tubewatch/monitoring/monitor.hpp"
+#include "tubewatch/monitoring/online_replay.hpp"
 #include "tubewatch/monitoring/paper_reference.hpp"
 #include "tubewatch/report/html_report.hpp"
 #include "tubewatch/report/monitor_report.hpp"
@@ -36,7 +43,24 @@ struct MonitorOptions {
   bool compare_start = false;
   bool authors_loop = false;
   bool json = false;
+  bool online = false;
+  double skip = 0.0;
+  std::optional<double> warm_up;
   std::string integrator = "exact";
+  std::vector<std::string> given;  ///< the options given on the command line (for --online's checks)
+
+  bool was_given(const std::string& name) const { return std::find(given.begin(), given.end(), name) != given.end(); }
+};
+
+// The options --online refuses, with the reason.
+constexpr std::pair<const char*, const char*> kNotOnline[] = {
+    {"--stride", "the online monitor starts a tube at every sample"},
+    {"--report", "the HTML report draws the log monitor's tubes; --json gives the online events"},
+    {"--authors-loop", "a replay hypothesis of the open-loop log monitor, docs/paper-table.md"},
+    {"--command-offset", "a replay hypothesis of the open-loop log monitor, docs/paper-table.md"},
+    {"--comparison-offset", "a replay hypothesis of the open-loop log monitor, docs/paper-table.md"},
+    {"--restart-rate", "a replay hypothesis of the open-loop log monitor, docs/paper-table.md"},
+    {"--compare-start", "a replay hypothesis of the open-loop log monitor, docs/paper-table.md"},
 };
 
 std::vector<double> parse_horizons(const std::string& text) {
@@ -74,6 +98,7 @@ nlohmann::json model_json(const UncertainModel& m) {
   nlohmann::json j;
   j["name"] = m.name;
   j["parameters"] = m.variation == ParameterVariation::kConstant ? "constant" : "per-sample";
+  j["observation"] = to_string(m.observation);
   if (m.is_affine()) {
     const auto& a = m.affine();
     j["kind"] = "affine";
@@ -99,12 +124,132 @@ nlohmann::json model_json(const UncertainModel& m) {
       j[key] = a;
     }
     j["v_max"] = l.v_max;
+    if (l.delayed()) {
+      j["latency_s"] = interval_json(l.latency);
+      j["heading_rad"] = interval_json(l.heading);
+      j["u_max"] = l.u_max;
+    }
   }
   return j;
 }
 
+void check_online_options(const MonitorOptions& o) {
+  if (o.was_given("--mode") && o.mode != "closed-loop") {
+    throw SettingError("--mode: --online monitors in closed loop (the PI law inside the tube); --mode " + o.mode +
+                       " cannot be used with it");
+  }
+  if (o.was_given("--integrator") && o.integrator != "exact") {
+    throw SettingError("--integrator: --online propagates with the exact closed forms; --integrator " + o.integrator +
+                       " cannot be used with it");
+  }
+  for (const auto& [name, why] : kNotOnline) {
+    if (o.was_given(name)) throw SettingError(std::string(name) + ": not with --online (" + why + ")");
+  }
+}
+
+nlohmann::json online_event_json(const OnlineReplayEvent& e) {
+  nlohmann::json j;
+  j["type"] = to_string(e.kind);
+  j["t"] = e.t;
+  if (!e.obstacle.empty()) j["obstacle"] = e.obstacle;
+  j["value"] = json_number(e.value);
+  j["details"] = e.details;
+  return j;
+}
+
+void run_online(const MonitorOptions& o) {
+  check_online_options(o);
+  OnlineReplaySettings st;
+  st.horizons_s = parse_horizons(o.horizons);
+  st.monitor.sensor_box_m = o.sensor_box;
+  if (o.inflation >= 0.0) st.monitor.inflation_m = o.inflation;
+  st.monitor.reach_margin_m = o.reach_margin;
+  st.closed_loop.kp = o.kp;
+  st.closed_loop.ki = o.ki;
+  st.closed_loop.saturation = o.saturation;
+  st.closed_loop.control_rate_hz = o.control_rate;
+  st.closed_loop.reach_margin = o.reach_margin;
+  st.validate();  // before reading the inputs: a bad option fails at once
+
+  const FlightLog log = drop_first_seconds(read_flight_log(o.log), o.skip);
+  const Scene scene = o.scene.empty() ? u2is_scene() : load_scene(o.scene);
+  const UncertainModel model = resolve_model(o.model);
+  if (!o.path.empty()) st.closed_loop.path = read_path_csv(o.path);
+  const OnlineReplayResult r = replay_online(log, scene, model, st);
+
+  if (o.json) {
+    nlohmann::json j;
+    j["mode"] = "online";
+    j["horizons"] = nlohmann::json::array();
+    for (const OnlineHorizonReplay& h : r.horizons) {
+      nlohmann::json e;
+      e["horizon_s"] = h.horizon_s;
+      e["updates"] = h.updates;
+      e["accepted"] = h.accepted;
+      e["alarms"] = h.alarms;
+      e["alarm_updates"] = h.alarm_updates;
+      e["model_failures"] = h.model_failures;
+      e["outliers"] = h.outliers;
+      e["dropouts"] = h.dropouts;
+      e["reacquired"] = h.reacquired;
+      e["rejected"] = h.rejected;
+      e["velocity_contradictions"] = h.velocity_contradictions;
+      e["events_dropped"] = h.events_dropped;
+      e["latency_clock"] = r.latency_clock;
+      e["p50_us"] = h.p50_us;
+      e["p99_us"] = h.p99_us;
+      e["max_us"] = h.max_us;
+      e["wall_p50_us"] = h.wall_p50_us;
+      e["wall_p99_us"] = h.wall_p99_us;
+      e["wall_max_us"] = h.wall_max_us;
+      e["mean_anchor_age_s"] = h.mean_anchor_age_s;
+      e["last_verdict"] = to_string(h.last_verdict.kind);
+      e["events"] = nlohmann::json::array();
+      for (const OnlineReplayEvent& ev : h.events) e["events"].push_back(online_event_json(ev));
+      j["horizons"].push_back(e);
+    }
+    j["model"] = model_json(model);
+    j["log"] = log.source;
+    j["samples"] = r.samples;
+    j["scene"] = scene.source;
+    j["inflation_m"] = r.inflation_m;
+    j["sensor_box_m"] = st.monitor.sensor_box_m;
+    j["control_period_s"] = r.control_period_s;
+    j["latency_clock"] = r.latency_clock;
+    j["runtime_s"] = r.runtime_s;
+    std::cout << j.dump(2) << '\n';
+    return;
+  }
+
+  std::cout << "tubewatch monitor --online: " << log.source << " (" << log.samples.size() << " samples), scene "
+            << scene.source << " (inflation " << r.inflation_m << " m), model " << model.name << ", sensor box +-"
+            << st.monitor.sensor_box_m << " m, control period " << std::setprecision(4) << r.control_period_s
+            << " s\n";
+  for (const OnlineHorizonReplay& h : r.horizons) {
+    std::cout << "\nhorizon " << h.horizon_s << " s, events: " << h.events.size() << '\n';
+    for (const OnlineReplayEvent& e : h.events) {
+      std::cout << "  t = " << std::fixed << std::setprecision(3) << e.t << std::defaultfloat << " s  "
+                << to_string(e.kind) << ": " << e.details << '\n';
+    }
+  }
+  std::cout << '\n';
+  for (const OnlineHorizonReplay& h : r.horizons) {
+    std::cout << std::setprecision(4) << h.horizon_s << " s: " << h.updates << " updates, " << h.alarms
+              << " alarms (" << h.alarm_updates << " updates collision-possible), " << h.model_failures
+              << " model failures, " << h.outliers << " outliers, " << h.dropouts << " dropouts; per update ("
+              << r.latency_clock << ") p50 " << std::fixed << std::setprecision(1) << h.p50_us << " us, p99 "
+              << h.p99_us << " us, max " << h.max_us << " us\n"
+              << std::defaultfloat;
+  }
+  std::cout << std::setprecision(4) << "runtime " << r.runtime_s << " s\n";
+}
+
 void run_monitor(const MonitorOptions& o) {
-  const FlightLog log = read_flight_log(o.log);
+  if (o.online) {
+    run_online(o);
+    return;
+  }
+  const FlightLog log = drop_first_seconds(read_flight_log(o.log), o.skip);
   const Scene scene = o.scene.empty() ? u2is_scene() : load_scene(o.scene);
   const UncertainModel model = resolve_model(o.model);
 
@@ -119,6 +264,7 @@ void run_monitor(const MonitorOptions& o) {
   st.horizons_s = parse_horizons(o.horizons);
   st.stride = o.stride;
   st.sensor_box_m = o.sensor_box;
+  st.warm_up_s = o.warm_up;
   if (o.inflation >= 0.0) st.inflation_m = o.inflation;
   st.reach_margin_m = o.reach_margin;
   st.variant.command_offset = o.command_offset;
@@ -227,11 +373,26 @@ const Registration register_monitor{{40, "monitor", "Monitor a flight log with g
                           sub.add_flag("--authors-loop", o->authors_loop,
                                        "Replay hypothesis: the authors' DynIbex loop exactly (docs/paper-table.md)");
                           sub.add_flag("--json", o->json, "Print one JSON object on stdout");
+                          sub.add_option("--skip", o->skip,
+                                         "Drop the log's first S seconds (e.g. an automatic take-off)")
+                              ->capture_default_str();
+                          sub.add_option("--warm-up", o->warm_up,
+                                         "Seconds at the log's start used only as history, no tube starts there "
+                                         "(default: 0, or the latency + 0.25 s for a model with latency)");
+                          sub.add_flag("--online", o->online,
+                                       "Replay the log through the online monitor sample by sample, one per "
+                                       "horizon, closed loop: events, counts, latency per update (docs/online.md)");
                           sub.add_option("--integrator", o->integrator,
                                          "Open-loop propagation: exact (closed forms) or a validated method: "
                                          "heun, euler, rk4, taylor")
                               ->capture_default_str();
-                          sub.callback([o] { run_monitor(*o); });
+                          sub.callback([o, &sub] {
+                            o->given.clear();
+                            for (const CLI::Option* opt : sub.get_options()) {
+                              if (opt->count() > 0) o->given.push_back(opt->get_name());
+                            }
+                            run_monitor(*o);
+                          });
                         }}};
 
 }  // namespace

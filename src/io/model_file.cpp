@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <numbers>
 #include <set>
 #include <sstream>
 
@@ -65,8 +66,18 @@ class ModelReader : public YamlReader {
         fail(root["parameters"], "parameters", "expected 'per-sample' or 'constant'");
       }
     }
+    if (root["observation"]) {
+      const std::string o = root["observation"].IsScalar() ? root["observation"].Scalar() : "";
+      if (o == "paper") {
+        m.observation = Observation::kPaper;
+      } else if (o == "noisy") {
+        m.observation = Observation::kNoisy;
+      } else {
+        fail(root["observation"], "observation", "expected 'paper' or 'noisy'");
+      }
+    }
     if (kind == "affine") {
-      check_keys(root, {"kind", "name", "parameters", "alpha", "alpha_matrix", "beta"});
+      check_keys(root, {"kind", "name", "parameters", "observation", "alpha", "alpha_matrix", "beta"});
       const bool has_vec = static_cast<bool>(root["alpha"]), has_mat = static_cast<bool>(root["alpha_matrix"]);
       if (has_vec == has_mat) fail(root, "alpha", "give exactly one of 'alpha' (per axis) and 'alpha_matrix'");
       const IntervalVector3 beta = vector(get(root, "beta"), "beta");
@@ -85,7 +96,8 @@ class ModelReader : public YamlReader {
         m.dynamics = am;
       }
     } else if (kind == "lag") {
-      check_keys(root, {"kind", "name", "parameters", "k", "tau", "beta_v", "v_max"});
+      check_keys(root, {"kind", "name", "parameters", "observation", "k", "tau", "beta_v", "v_max", "latency",
+                        "heading", "u_max"});
       LagVelocityModel l;
       l.k = vector(get(root, "k"), "k");
       l.tau = vector(get(root, "tau"), "tau");
@@ -100,6 +112,20 @@ class ModelReader : public YamlReader {
           l.v_max[i] = number(v[i], std::string("v_max.") + kAxes[i]);
           if (!(l.v_max[i] > 0.0)) fail(v[i], std::string("v_max.") + kAxes[i], "must be > 0 m/s");
         }
+      }
+      if (root["latency"]) {
+        l.latency = interval(root["latency"], "latency");
+        if (!(l.latency.lb() >= 0.0) || !(l.latency.ub() <= 5.0)) fail(root["latency"], "latency", "must lie in [0, 5] s");
+      }
+      if (root["heading"]) {
+        l.heading = interval(root["heading"], "heading");
+        if (!(l.heading.lb() >= -3.2) || !(l.heading.ub() <= 3.2)) {
+          fail(root["heading"], "heading", "must lie in [-pi, pi] rad");
+        }
+      }
+      if (root["u_max"]) {
+        l.u_max = number(root["u_max"], "u_max");
+        if (!(l.u_max > 0.0)) fail(root["u_max"], "u_max", "must be > 0 (command units)");
       }
       m.dynamics = l;
     } else {
@@ -199,6 +225,17 @@ std::string model_to_yaml(const UncertainModel& model) {
     o << "tau: " << vector_text(l.tau) << "   # s\n";
     o << "beta_v: " << vector_text(l.beta_v) << "   # m/s^2\n";
     o << "v_max: [" << num(l.v_max[0]) << ", " << num(l.v_max[1]) << ", " << num(l.v_max[2]) << "]   # m/s\n";
+    if (l.delayed()) {
+      o << "latency: " << interval_text(l.latency) << "   # s, the command acts this long after it is sent\n";
+      o << "heading: " << interval_text(l.heading) << "   # rad, the drone applies R(heading) u ("
+        << num(std::round(l.heading.lb() * 180.0 / std::numbers::pi * 100.0) / 100.0) << " to "
+        << num(std::round(l.heading.ub() * 180.0 / std::numbers::pi * 100.0) / 100.0) << " deg)\n";
+      o << "u_max: " << num(l.u_max) << "   # a priori |u| bound before the known commands\n";
+    }
+  }
+  if (model.observation != Observation::kPaper) {
+    o << "observation: " << to_string(model.observation)
+      << "   # measurement = position + error within the sensor box; the tube encloses the position\n";
   }
   return o.str();
 }

@@ -221,6 +221,7 @@ ClosedLoopStepper::ClosedLoopStepper(const UncertainModel& model, const ClosedLo
     }
     if (rounding_ == TickRounding::kUpwardWindow && !a.diagonal) rounding_ = TickRounding::kBranchless;
   }
+  delayed_ = model.is_lag() && model.lag().delayed();
 }
 
 void ClosedLoopStepper::thresholds(const TrackerState& tracker, double* possibly_below,
@@ -238,10 +239,15 @@ void ClosedLoopStepper::set_tracker(Branch& br, const TrackerState& tracker) con
 }
 
 void ClosedLoopStepper::reset(const OpenLoopPropagator& start, const PiState<Interval>& pi,
-                              const TrackerState& tracker) {
+                              const TrackerState& tracker, double t0, std::span<const SentCommand> sent) {
   branches_.clear();
-  branches_.push_back({start, start.position(), pi, tracker});
+  branches_.push_back({start, start.position(), pi, tracker, DelayLine{}});
   set_tracker(branches_.back(), tracker);
+  t_lo_ = t_hi_ = t0;
+  if (delayed_) {
+    const double keep_after = (Interval(t0) - Interval(model_->lag().latency.ub())).lb();
+    for (const SentCommand& c : sent) branches_.back().line.push(c.t, c.t, c.u, keep_after);
+  }
 }
 
 // One control tick for one branch: the command from the box, then the step.
@@ -307,7 +313,24 @@ PositionBox ClosedLoopStepper::tick(Branch& br, const Interval& dt) const {
     br.pi = whole.state;
     return over;
   }
-  const PositionBox over = br.prop.step(dt, u_box);
+  if (!delayed_) {
+    const PositionBox over = br.prop.step(dt, u_box);
+    br.position = br.prop.position();
+    br.pi = whole.state;
+    return over;
+  }
+  // The drone model: the command computed now is sent now (unless the caller
+  // gave the one sent at this very time, reset()); what acts over the tick is
+  // every command in force at some time of [t - L_hi, t + dt - L_lo], turned by
+  // the heading (DelayLine::acting and rotate_command: enclosures; the window's
+  // ends outward-rounded).
+  const LagVelocityModel& lag = model.lag();
+  const double keep_after = (Interval(t_lo_) - Interval(lag.latency.ub())).lb();
+  if (br.line.newest_t_hi() < t_lo_) br.line.push(t_lo_, t_hi_, u_box, keep_after);
+  const double a = keep_after;
+  const double b = ((Interval(t_hi_) + Interval(dt.ub())) - Interval(lag.latency.lb())).ub();
+  const IntervalVector3 acting = rotate_command(lag.heading, br.line.acting(a, b, lag.u_max));
+  const PositionBox over = br.prop.step(dt, acting);
   br.position = br.prop.position();
   br.pi = whole.state;
   return over;
@@ -641,6 +664,11 @@ void ClosedLoopStepper::merge_equal_trackers() {
       const Branch& b = branches_[i];
       into.position = box_hull(into.position, b.position);
       if (merge_prop) into.prop.hull_with(b.prop);
+      if (delayed_ && !into.line.hull_with(b.line)) {
+        // Every branch pushes at the same ticks, so the send times agree; a
+        // mismatch is a bug, never a reason to guess.
+        throw ValidationError("closed loop: way point branches with different command histories cannot be merged");
+      }
       for (std::size_t a = 0; a < 3; ++a) into.pi.integral[a] |= b.pi.integral[a];
     }
     branches_.erase(branches_.begin() + static_cast<std::ptrdiff_t>(kept), branches_.end());
@@ -675,6 +703,8 @@ PositionBox ClosedLoopStepper::advance(const Interval& dt, bool allow_switch) {
     first = false;
   }
   merge_equal_trackers();
+  t_lo_ = (Interval(t_lo_) + Interval(dt.lb())).lb();
+  t_hi_ = (Interval(t_hi_) + Interval(dt.ub())).ub();
   return over;
 }
 

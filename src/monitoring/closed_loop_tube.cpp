@@ -84,9 +84,12 @@ PiState<Interval> integral_before(const FlightLog& log, std::size_t s) {
 
 // One tube from sample s, with the horizon's stepper (reset here: one stepper
 // serves every tube, so that no tube allocates its branches).
+// `acting`: the log's acting commands for a delayed lag model (acting_commands), else empty;
+// `sent`: scratch for the commands sent before the tube.
 Tube closed_loop_tube(const FlightLog& log, const ObstacleSets& obstacles, const UncertainModel& model,
                       const MonitorSettings& st, const Route& route, ClosedLoopStepper& stepper,
-                      const std::vector<PositionBox>& measured, std::size_t s, double h) {
+                      const std::vector<PositionBox>& measured, const std::vector<IntervalVector3>& acting,
+                      std::vector<SentCommand>& sent, std::size_t s, double h) {
   Tube tube;
   tube.start_sample = s;
   tube.end_sample = tube_end(log, s, h, st.variant, &tube.truncated);
@@ -97,17 +100,37 @@ Tube closed_loop_tube(const FlightLog& log, const ObstacleSets& obstacles, const
   tube.waypoint_index = log.samples[s].waypoint_index;
 
   IntervalVector3 v0{};
-  if (model.is_lag()) v0 = lag_initial_velocity(log, s, st.sensor_box_m, model.lag());
+  if (model.is_lag()) {
+    v0 = acting.empty()
+             ? lag_initial_velocity(log, s, st.sensor_box_m, model.lag(), &tube.model_contradicted)
+             : lag_initial_velocity(log, acting, s, st.sensor_box_m, model.lag(), &tube.model_contradicted);
+  }
   // With ki = 0 the integral never enters the law (pi_controller.hpp leaves the
   // term out), so its value at the start is not needed.
   const PiState<Interval> integral = route.pi.ki == 0.0 ? PiState<Interval>{} : integral_before(log, s);
-  stepper.reset(OpenLoopPropagator(model, tube.start_box, v0), integral, closed_loop_tracker_at(route, log, s));
+  // The drone model: the commands the controller sent up to this loop (the log's,
+  // exact) from the one in force at t_s - L_hi on; later ones come from the PI law.
+  sent.clear();
+  if (!acting.empty()) {
+    const double earliest = (Interval(log.samples[s].t) - Interval(model.lag().latency.ub())).lb();
+    std::size_t j = s;
+    while (j > 0 && log.samples[j].t > earliest) --j;
+    for (; j <= s; ++j) {
+      const Vec3& u = log.samples[j].command;
+      sent.push_back({log.samples[j].t, {Interval(u.x), Interval(u.y), Interval(u.z)}});
+    }
+  }
+  stepper.reset(OpenLoopPropagator(model, tube.start_box, v0), integral, closed_loop_tracker_at(route, log, s),
+                log.samples[s].t, sent);
   tube.comparisons.reserve(tube.end_sample - s);
   if (st.keep_steps) tube.steps.reserve(tube.end_sample - s);
 
   auto compare = [&](std::size_t j, const PositionBox& box) {
     const PositionBox& mb = measured[j];
-    tube.comparisons.push_back({j, log.samples[j].t, boxes_meet(mb, box), box_inside(mb, box), largest_side(box)});
+    const bool falsified = tube.model_contradicted && model.observation == Observation::kNoisy;
+    tube.comparisons.push_back({j, log.samples[j].t, !falsified && boxes_meet(mb, box),
+                                !falsified && measurement_inside(model.observation, mb, log.samples[j].position, box),
+                                largest_side(box)});
   };
 
   const double period = st.closed_loop.control_rate_hz > 0.0 ? 1.0 / st.closed_loop.control_rate_hz : 0.0;
@@ -159,11 +182,16 @@ std::vector<Tube> closed_loop_tubes(const FlightLog& log, const ObstacleSets& ob
   std::vector<PositionBox> measured;
   measured.reserve(log.samples.size());
   for (const FlightSample& m : log.samples) measured.push_back(box_around(m.position, settings.sensor_box_m));
-  const std::vector<std::size_t> starts = tube_starts(log, horizon_s, settings);
+  const std::vector<std::size_t> starts =
+      tube_starts(log, horizon_s, settings, settings.warm_up_s.value_or(warm_up_for(model)));
+  std::vector<IntervalVector3> acting;
+  if (model.is_lag() && model.lag().delayed()) acting = acting_commands(log, model.lag());
+  std::vector<SentCommand> sent;
   std::vector<Tube> tubes;
   tubes.reserve(starts.size());
   for (const std::size_t s : starts) {
-    tubes.push_back(closed_loop_tube(log, obstacles, model, settings, route, stepper, measured, s, horizon_s));
+    tubes.push_back(closed_loop_tube(log, obstacles, model, settings, route, stepper, measured, acting, sent, s,
+                                     horizon_s));
   }
   return tubes;
 }

@@ -76,6 +76,18 @@ std::vector<std::pair<std::size_t, std::size_t>> open_loop_windows(const FlightL
   return out;
 }
 
+FlightLog drop_first_seconds(const FlightLog& log, double seconds) {
+  if (!(seconds > 0.0) || log.samples.empty()) return log;
+  const double t0 = log.samples.front().t;
+  std::size_t first = 0;
+  while (first < log.samples.size() && log.samples[first].t - t0 < seconds) ++first;
+  if (first + 2 > log.samples.size()) {
+    throw InputError({log.source, 0, "samples"}, "fewer than two rows after dropping the first " +
+                                                     std::to_string(seconds) + " s");
+  }
+  return slice_log(log, first, log.samples.size());
+}
+
 FlightLog slice_log(const FlightLog& log, std::size_t first, std::size_t last) {
   if (!(first < last) || last > log.samples.size()) {
     throw SettingError("slice_log: the range [" + std::to_string(first) + ", " +

@@ -30,6 +30,9 @@ void MonitorSettings::validate() const {
   if (!(sensor_box_m >= 0.0) || !std::isfinite(sensor_box_m)) {
     throw SettingError("sensor-box: must be a finite half-width >= 0 m");
   }
+  if (warm_up_s && (!(*warm_up_s >= 0.0) || !std::isfinite(*warm_up_s))) {
+    throw SettingError("warm-up: must be a finite number of seconds >= 0");
+  }
   if (inflation_m && (!(*inflation_m >= 0.0) || !std::isfinite(*inflation_m))) {
     throw SettingError("inflation: must be a finite length >= 0 m");
   }
@@ -61,6 +64,11 @@ void MonitorSettings::validate() const {
       throw SettingError("integrator: a validated method needs the logged sample times (nominal_dt_hz must be 0)");
     }
   }
+}
+
+double warm_up_for(const UncertainModel& model) noexcept {
+  if (model.is_lag() && model.lag().delayed()) return model.lag().latency.ub() + 0.25;
+  return 0.0;
 }
 
 Scores score(const std::vector<Tube>& tubes) {
@@ -103,8 +111,10 @@ std::array<double, 3> command_of(const FlightLog& log, std::size_t k, int offset
 
 // A tube whose start box comes from measurement `box_sample` and whose steps run
 // from sample s to sample e (box_sample == s except in the authors' loop).
+// `acting`: the log's acting commands for a delayed lag model (acting_commands), else empty.
 Tube open_loop_tube(const FlightLog& log, const ObstacleSets& obstacles,
-                    const UncertainModel& model, const MonitorSettings& st, std::size_t box_sample,
+                    const UncertainModel& model, const MonitorSettings& st,
+                    const std::vector<IntervalVector3>& acting, std::size_t box_sample,
                     std::size_t s, std::size_t e, bool truncated) {
   Tube tube;
   const std::size_t n = log.samples.size();
@@ -118,7 +128,11 @@ Tube open_loop_tube(const FlightLog& log, const ObstacleSets& obstacles,
   tube.waypoint_index = log.samples[s].waypoint_index;
 
   IntervalVector3 v0{};
-  if (model.is_lag()) v0 = lag_initial_velocity(log, box_sample, st.sensor_box_m, model.lag());
+  if (model.is_lag()) {
+    v0 = acting.empty()
+             ? lag_initial_velocity(log, box_sample, st.sensor_box_m, model.lag(), &tube.model_contradicted)
+             : lag_initial_velocity(log, acting, box_sample, st.sensor_box_m, model.lag(), &tube.model_contradicted);
+  }
   OpenLoopPropagator prop(model, tube.start_box, v0);
   // A validated method integrates the whole tube at once; the loop below then reads its boxes.
   std::vector<PropagatedSample> validated;
@@ -140,8 +154,9 @@ Tube open_loop_tube(const FlightLog& log, const ObstacleSets& obstacles,
     Comparison c;
     c.sample = static_cast<std::size_t>(j);
     c.t = m.t;
-    c.meets = boxes_meet(mb, box);
-    c.inside = box_inside(mb, box);
+    const bool falsified = tube.model_contradicted && model.observation == Observation::kNoisy;
+    c.meets = !falsified && boxes_meet(mb, box);
+    c.inside = !falsified && measurement_inside(model.observation, mb, m.position, box);
     c.box_width_m = largest_side(box);
     tube.comparisons.push_back(c);
   };
@@ -150,7 +165,10 @@ Tube open_loop_tube(const FlightLog& log, const ObstacleSets& obstacles,
   if (st.keep_steps) tube.steps.reserve(tube.end_sample - s);
   for (std::size_t k = s; k < tube.end_sample; ++k) {
     PositionBox over;
-    if (validated.empty()) {
+    if (!acting.empty()) {
+      over = prop.step(step_length(log, k, st.variant), acting[k]);
+      end_box = prop.position();
+    } else if (validated.empty()) {
       over = prop.step(step_length(log, k, st.variant), command_of(log, k, st.variant.command_offset));
       end_box = prop.position();
     } else {
@@ -186,6 +204,13 @@ HorizonResult monitor_horizon(const FlightLog& log, const Scene& scene, const Un
   }
   const ObstacleSets obstacles(scene, settings.inflation_m.value_or(scene.inflation));
 
+  std::vector<IntervalVector3> acting;
+  if (model.is_lag() && model.lag().delayed()) {
+    if (parse_propagator(settings.integrator)) {
+      throw SettingError("integrator: a validated method does not support a model with latency or heading; use --integrator exact");
+    }
+    acting = acting_commands(log, model.lag());
+  }
   HorizonResult r;
   r.horizon_s = horizon_s;
   r.mode = settings.mode;
@@ -201,15 +226,15 @@ HorizonResult monitor_horizon(const FlightLog& log, const Scene& scene, const Un
         if (index % R != 0 && !last) continue;
         const std::size_t first = simulations * R;
         const std::size_t end = last ? n - 1 : index + R;
-        if (first < end) r.tubes.push_back(open_loop_tube(log, obstacles, model, settings, index, first, end, last));
+        if (first < end) r.tubes.push_back(open_loop_tube(log, obstacles, model, settings, acting, index, first, end, last));
         ++simulations;
         if (last) break;
       }
     } else {
-      for (const std::size_t s : tube_starts(log, horizon_s, settings)) {
+      for (const std::size_t s : tube_starts(log, horizon_s, settings, settings.warm_up_s.value_or(warm_up_for(model)))) {
         bool truncated = false;
         const std::size_t e = tube_end(log, s, horizon_s, settings.variant, &truncated);
-        r.tubes.push_back(open_loop_tube(log, obstacles, model, settings, s, s, e, truncated));
+        r.tubes.push_back(open_loop_tube(log, obstacles, model, settings, acting, s, s, e, truncated));
       }
     }
   }

@@ -115,6 +115,27 @@ OnlineMonitor::OnlineMonitor(const Scene& scene, const UncertainModel& model, co
   if (route_.path.empty()) throw SettingError("online monitor: the route has no way points");
   for (const Obstacle& o : scene_.obstacles) obstacle_names_.push_back(o.name);
   events_.reserve(settings_.event_capacity);
+  delayed_ = model_.is_lag() && model_.lag().delayed();
+}
+
+IntervalVector3 OnlineMonitor::acting(double t0, double t1) const {
+  if (!delayed_) return held_command_;
+  const LagVelocityModel& l = model_.lag();
+  const double a = (Interval(t0) - Interval(l.latency.ub())).lb();
+  const double b = (Interval(t1) - Interval(l.latency.lb())).ub();
+  return rotate_command(l.heading, sent_.acting(a, b, l.u_max));
+}
+
+void OnlineMonitor::record_sent(double t, const IntervalVector3& u) {
+  if (!delayed_) return;
+  // Keep what the velocity history's newest interval and a tube started now need.
+  const double from = history_.size() > 0 ? std::min(history_.t(0), t) : t;
+  sent_.push(t, t, u, (Interval(from) - Interval(model_.lag().latency.ub())).lb());
+}
+
+std::span<const SentCommand> OnlineMonitor::sent_commands() {
+  if (!delayed_) return {};
+  return {sent_scratch_.data(), sent_.export_to(sent_scratch_)};
 }
 
 void OnlineMonitor::log(OnlineEventKind kind, double t, double value, std::size_t index) {
@@ -149,13 +170,15 @@ void OnlineMonitor::set_verdict(const OnlineVerdict& v) {
 void OnlineMonitor::refresh(double t, bool restart) {
   const double t_end = t + settings_.horizon_s;
   if (restart || !active_.started()) {
-    active_.start(anchor_, t, held_command_, pi_, tracker_);
+    active_.start(anchor_, t, acting(t, t + settings_.control_period_s), pi_, tracker_, sent_commands());
     active_.extend(t_end, std::numeric_limits<std::size_t>::max());
     building_.clear();
     active_from_restart_ = true;
   } else {
     active_.extend(t_end, std::numeric_limits<std::size_t>::max());
-    if (!building_.started()) building_.start(anchor_, t, held_command_, pi_, tracker_);
+    if (!building_.started()) {
+      building_.start(anchor_, t, acting(t, t + settings_.control_period_s), pi_, tracker_, sent_commands());
+    }
     const bool stale = active_from_restart_ ||
                        (have_verdict_ && verdict_.kind == OnlineVerdictKind::kCollisionPossible);
     if (building_.extend(t_end, stale ? settings_.catch_up_budget : settings_.build_budget)) {
@@ -199,6 +222,9 @@ void OnlineMonitor::refresh(double t, bool restart) {
 
 IntervalVector3 OnlineMonitor::anchor_velocity(const OpenLoopPropagator& predicted, const std::array<double, 3>& p,
                                                const OnlineMeasurement& m) {
+  // A delayed model: the newest entry's interval ends now, so its acting command
+  // is known (what acts from a measurement to the next is not what was sent then).
+  if (delayed_ && history_.size() > 0) history_.set_last_command(acting(history_.t(0), m.t));
   history_.push(m.t, p, exact(m.command));
   if (!model_.is_lag()) return predicted.velocity();
   bool contradicted = false;
@@ -239,7 +265,7 @@ OnlineUpdate OnlineMonitor::update(const OnlineMeasurement& m, double now) {
   } else {
     // The prediction at m.t from the last anchor with the command held since then.
     OpenLoopPropagator predicted = anchor_;
-    predicted.step(Interval(m.t) - Interval(t_), held_command_);
+    predicted.step(Interval(m.t) - Interval(t_), acting(t_, m.t));
     PositionBox tolerance = predicted.position();
     for (Interval& c : tolerance) c = c.inflate(settings_.outlier_margin_m);
     if (boxes_meet(measured, tolerance)) {
@@ -277,7 +303,7 @@ OnlineUpdate OnlineMonitor::update(const OnlineMeasurement& m, double now) {
         anchor_ = predicted;
         // The command sent with the rejected sample also acts before the next
         // accepted one: the history's last interval must include it.
-        history_.widen_last_command(exact(m.command));
+        if (!delayed_) history_.widen_last_command(exact(m.command));
         if (!blind_since_) blind_since_ = t_measured_;
         status = OnlineStatus::kOutlier;
       }
@@ -285,6 +311,7 @@ OnlineUpdate OnlineMonitor::update(const OnlineMeasurement& m, double now) {
   }
   t_ = m.t;
   held_command_ = exact(m.command);
+  record_sent(m.t, held_command_);
   tracker_ = m.tracker;
   for (std::size_t i = 0; i < 3; ++i) pi_.integral[i] = Interval(m.pi.integral[i]);
   refresh(m.t, status == OnlineStatus::kModelFailure);
@@ -301,7 +328,7 @@ OnlineUpdate OnlineMonitor::missing(double t, const std::optional<Vec3>& command
   if (!started_) return reject(OnlineStatus::kNotStarted, t);
   if (t < t_) return reject(OnlineStatus::kTimeBackwards, t);
   if (t == t_) return reject(OnlineStatus::kTimeRepeated, t);
-  anchor_.step(Interval(t) - Interval(t_), held_command_);
+  anchor_.step(Interval(t) - Interval(t_), acting(t_, t));
   if (!blind_since_) {
     blind_since_ = t_measured_;
     log(OnlineEventKind::kDropout, t, t_measured_, 0);
@@ -314,7 +341,8 @@ OnlineUpdate OnlineMonitor::missing(double t, const std::optional<Vec3>& command
     const Interval any(-route_.pi.saturation, route_.pi.saturation);
     held_command_ = {any, any, any};
   }
-  history_.widen_last_command(held_command_);
+  record_sent(t, held_command_);
+  if (!delayed_) history_.widen_last_command(held_command_);
   refresh(t, false);
   return {OnlineStatus::kAccepted, verdict_};
 }

@@ -35,7 +35,7 @@ void OnlineTube::push(double t0, double t1, const PositionBox& over) {
 }
 
 void OnlineTube::start(const OpenLoopPropagator& anchor, double t, const IntervalVector3& first_command,
-                       const PiState<Interval>& pi, const TrackerState& tracker) {
+                       const PiState<Interval>& pi, const TrackerState& tracker, std::span<const SentCommand> sent) {
   ticks_.clear();
   head_ = 0;
   started_ = true;
@@ -49,7 +49,7 @@ void OnlineTube::start(const OpenLoopPropagator& anchor, double t, const Interva
   push(t, t1, over);
   reached_ = t1;
   // From there on the PI law runs on the predicted set.
-  stepper_.reset(first, pi, tracker);
+  stepper_.reset(first, pi, tracker, t1, sent);
 }
 
 bool OnlineTube::extend(double t_target, std::size_t budget) {

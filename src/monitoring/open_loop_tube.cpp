@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "tubewatch/arithmetic/interval_elementary.hpp"
+
 namespace tubewatch {
 
 namespace {
@@ -202,8 +204,72 @@ IntervalVector3 lag_velocity_enclosure(const VelocityHistory& h, double sensor_b
   return out;
 }
 
+IntervalVector3 rotate_command(const Interval& heading, const IntervalVector3& u) noexcept {
+  if (heading.lb() == 0.0 && heading.ub() == 0.0) return u;
+  const Interval c = cos(heading), sn = sin(heading);
+  return {c * u[0] - sn * u[1], sn * u[0] + c * u[1], u[2]};
+}
+
+std::vector<IntervalVector3> acting_commands(const FlightLog& log, const LagVelocityModel& model) {
+  const std::size_t n = log.samples.size();
+  std::vector<IntervalVector3> out(n);
+  auto command = [&](std::size_t j) {
+    const Vec3& u = log.samples[j].command;
+    return IntervalVector3{Interval(u.x), Interval(u.y), Interval(u.z)};
+  };
+  if (!model.delayed()) {
+    for (std::size_t k = 0; k < n; ++k) out[k] = command(k);
+    return out;
+  }
+  const Interval unknown(-model.u_max, model.u_max);
+  // j_lo: the command active at the window's start, found by a pointer that only
+  // moves forward (the windows' starts increase with k).
+  std::size_t j_lo = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double t0 = log.samples[k].t;
+    const double t1 = k + 1 < n ? log.samples[k + 1].t : t0;
+    const double a = (Interval(t0) - Interval(model.latency.ub())).lb();  // rounded down
+    const double b = (Interval(t1) - Interval(model.latency.lb())).ub();  // rounded up
+    IntervalVector3 hull{Interval::empty(), Interval::empty(), Interval::empty()};
+    if (a < log.samples.front().t) {
+      hull = {unknown, unknown, unknown};
+    } else {
+      while (j_lo + 1 < n && log.samples[j_lo + 1].t <= a) ++j_lo;
+    }
+    for (std::size_t j = a < log.samples.front().t ? 0 : j_lo; j < n && log.samples[j].t <= b; ++j) {
+      const IntervalVector3 u = command(j);
+      for (std::size_t i = 0; i < 3; ++i) hull[i] |= u[i];
+    }
+    // b < t_0 (the whole window before the log): only the unknown commands.
+    for (std::size_t i = 0; i < 3; ++i) {
+      if (hull[i].is_empty()) hull[i] = unknown;
+    }
+    out[k] = rotate_command(model.heading, hull);
+  }
+  return out;
+}
+
+IntervalVector3 lag_initial_velocity(const FlightLog& log, const std::vector<IntervalVector3>& acting,
+                                     std::size_t s, double sensor_box_m, const LagVelocityModel& model,
+                                     bool* contradicted) {
+  if (s >= log.samples.size()) {
+    return {Interval(-model.v_max[0], model.v_max[0]), Interval(-model.v_max[1], model.v_max[1]),
+            Interval(-model.v_max[2], model.v_max[2])};
+  }
+  VelocityHistory h;
+  const std::size_t first = s >= VelocityHistory::kCapacity - 1 ? s - (VelocityHistory::kCapacity - 1) : 0;
+  for (std::size_t j = first; j <= s; ++j) {
+    const FlightSample& f = log.samples[j];
+    h.push(f.t, {f.position.x, f.position.y, f.position.z}, acting[j]);
+  }
+  return lag_velocity_enclosure(h, sensor_box_m, model, 4, contradicted);
+}
+
 IntervalVector3 lag_initial_velocity(const FlightLog& log, std::size_t s, double sensor_box_m,
-                                     const LagVelocityModel& model) {
+                                     const LagVelocityModel& model, bool* contradicted) {
+  if (model.delayed()) {
+    return lag_initial_velocity(log, acting_commands(log, model), s, sensor_box_m, model, contradicted);
+  }
   if (s >= log.samples.size()) {
     return {Interval(-model.v_max[0], model.v_max[0]), Interval(-model.v_max[1], model.v_max[1]),
             Interval(-model.v_max[2], model.v_max[2])};
@@ -215,7 +281,7 @@ IntervalVector3 lag_initial_velocity(const FlightLog& log, std::size_t s, double
     h.push(f.t, {f.position.x, f.position.y, f.position.z},
            {Interval(f.command.x), Interval(f.command.y), Interval(f.command.z)});
   }
-  return lag_velocity_enclosure(h, sensor_box_m, model);
+  return lag_velocity_enclosure(h, sensor_box_m, model, 4, contradicted);
 }
 
 }  // namespace tubewatch

@@ -25,9 +25,18 @@ std::size_t tube_end(const FlightLog& log, std::size_t s, double h, const Replay
 }
 
 std::vector<std::size_t> tube_starts(const FlightLog& log, double horizon_s, const MonitorSettings& settings) {
+  return tube_starts(log, horizon_s, settings, 0.0);
+}
+
+std::vector<std::size_t> tube_starts(const FlightLog& log, double horizon_s, const MonitorSettings& settings,
+                                     double warm_up_s) {
   const std::size_t n = log.samples.size();
+  std::size_t first = 0;
+  if (warm_up_s > 0.0) {
+    while (first < n && log.samples[first].t - log.samples.front().t < warm_up_s) ++first;
+  }
   std::vector<char> start(n, 0);
-  for (std::size_t s = 0; s + 1 < n;) {
+  for (std::size_t s = first; s + 1 < n;) {
     start[s] = 1;
     bool truncated = false;
     const std::size_t e = tube_end(log, s, horizon_s, settings.variant, &truncated);
@@ -35,7 +44,9 @@ std::vector<std::size_t> tube_starts(const FlightLog& log, double horizon_s, con
     s = e;
   }
   if (settings.stride > 0) {
-    for (std::size_t s = 0; s + 1 < n; s += settings.stride) start[s] = 1;
+    for (std::size_t s = 0; s + 1 < n; s += settings.stride) {
+      if (s >= first) start[s] = 1;
+    }
   }
   std::vector<std::size_t> out;
   for (std::size_t s = 0; s + 1 < n; ++s) {

@@ -75,7 +75,20 @@ void UncertainModel::validate() const {
       throw SettingError(std::string("model parameter v_max.") + kAxis[i] + " must be > 0 m/s");
     }
   }
+  check_bounded(l.latency, "latency");
+  check_bounded(l.heading, "heading");
+  if (!(l.latency.lb() >= 0.0) || !(l.latency.ub() <= 5.0)) {
+    throw SettingError("model parameter latency must lie in [0, 5] s");
+  }
+  if (!(l.heading.lb() >= -3.2) || !(l.heading.ub() <= 3.2)) {
+    throw SettingError("model parameter heading must lie in [-pi, pi] rad");
+  }
+  if (!(l.u_max > 0.0) || !std::isfinite(l.u_max)) {
+    throw SettingError("model parameter u_max must be a finite command bound > 0");
+  }
 }
+
+const char* to_string(Observation o) noexcept { return o == Observation::kNoisy ? "noisy" : "paper"; }
 
 UncertainModel paper_model() {
   UncertainModel m;

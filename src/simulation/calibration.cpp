@@ -65,6 +65,16 @@ Windows make_windows(const FlightLog& log, const CalibrationOptions& o, double e
     j = std::max(j, i);
     while (j < s.size() && s[j].t < s[i].t + o.horizon_s) ++j;
     if (j >= s.size()) break;
+    bool excluded = false;
+    if (!o.exclude_s.empty()) {
+      double lookback = 0.6;  // the default latency grid's largest value
+      for (double l : o.latency_grid) lookback = std::max(lookback, l);
+      const double from = s[b].t - lookback, to = s[j].t;
+      for (const auto& [a, c] : o.exclude_s) {
+        if (from < c && to >= a) excluded = true;
+      }
+    }
+    if (excluded) continue;
     w.list.push_back({b, i, j});
   }
   return w;

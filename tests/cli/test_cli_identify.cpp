@@ -64,7 +64,7 @@ TEST(CliIdentify, WritesAModelThatGivesCsubOneAndPrintsJson) {
   const fs::path log = synthetic_log("train.csv"), held = synthetic_log("held.csv");
   const fs::path model = tmp_dir() / "model.yaml";
   fs::remove(model);
-  const CliRun r = run("identify --log " + log.string() + " --horizon 0.5 --sensor-box 0.002 --out " +
+  const CliRun r = run("identify --log " + log.string() + " --model-kind affine --horizon 0.5 --sensor-box 0.002 --out " +
                     model.string() + " --validate " + held.string() + " --json");
   ASSERT_EQ(r.status, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
@@ -109,7 +109,7 @@ TEST(CliIdentify, LagModelKindWritesAVerifiedModel) {
 TEST(CliIdentify, TextOutputAndSplit) {
   const fs::path log = synthetic_log("split.csv");
   const fs::path model = tmp_dir() / "split.yaml";
-  const CliRun r = run("identify --log " + log.string() + " --horizon 0.3 --split --parameters constant --out " +
+  const CliRun r = run("identify --log " + log.string() + " --model-kind affine --horizon 0.3 --split --parameters constant --out " +
                     model.string());
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("c_sub = 1 proved"), std::string::npos) << r.out;
@@ -136,12 +136,57 @@ TEST(CliIdentify, ErrorsExitNonZeroWithAMessage) {
 TEST(CliIdentify, RealFlightSplitInHalves) {
   TW_REQUIRE_SHARED(path, "data/tello-u2is/command.txt");
   const fs::path model = tmp_dir() / "real.yaml";
-  const CliRun r = run("identify --log " + path.string() + " --horizon 1 --sensor-box 0.1 --stride 10 --split --json --out " +
+  const CliRun r = run("identify --log " + path.string() + " --model-kind affine --horizon 1 --sensor-box 0.1 --stride 10 --split --json --out " +
                     model.string());
   ASSERT_EQ(r.status, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j.at("training").at("c_sub"), 1.0);
   EXPECT_GT(j.at("held_out").at("comparisons").get<int>(), 0);
+}
+
+}  // namespace
+}  // namespace tubewatch
+
+namespace tubewatch {
+namespace {
+
+// The default kind, the drone model, on the real flight: physical parameters,
+// c_sub = 1 proved on the training flight, the cross-validation reported, and
+// the written model read back by the monitor (data1.txt, first second dropped, held out).
+TEST(CliIdentify, DroneModelOnTheRealFlightIsPhysicalAndProved) {
+  TW_REQUIRE_SHARED(path, "data/tello-u2is/command.txt");
+  TW_REQUIRE_SHARED(held, "data/tello-u2is/data1.txt");
+  const fs::path model = tmp_dir() / "drone.yaml";
+  const CliRun r = run("identify --log " + path.string() + " --horizon 1 --sensor-box 0.005 --skip 1 --validate " +
+                       held.string() + " --json --out " + model.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("model_kind"), "drone");
+  EXPECT_TRUE(j.at("verified_c_sub_1").get<bool>());
+  EXPECT_EQ(j.at("proved").at("c_sub"), 1.0);
+  EXPECT_EQ(j.at("folds").size(), 5u);
+  EXPECT_GT(j.at("estimated_cross_validated").at("comparisons").get<int>(), 10000);
+  // The least-squares latency (0.29 s) and heading (0.29 rad) inside the intervals.
+  EXPECT_LE(j.at("latency_s")[0].get<double>(), 0.29);
+  EXPECT_GE(j.at("latency_s")[1].get<double>(), 0.29);
+  EXPECT_LE(j.at("heading_rad")[0].get<double>(), 0.2945);
+  EXPECT_GE(j.at("heading_rad")[1].get<double>(), 0.2945);
+  for (const auto& a : j.at("axes")) {
+    EXPECT_GT(a.at("tau")[0].get<double>(), 0.2) << a;  // a lag, not 0.03 s
+    EXPECT_LT(a.at("d")[1].get<double>(), 1.0) << a;    // not +-8 m/s^2
+  }
+  EXPECT_GT(j.at("held_out").at("comparisons").get<int>(), 10000);
+  EXPECT_GT(j.at("held_out").at("c_sub").get<double>(), 0.95);
+  const UncertainModel m = load_model(model);
+  ASSERT_TRUE(m.is_lag());
+  EXPECT_TRUE(m.lag().delayed());
+  EXPECT_EQ(m.observation, Observation::kNoisy);
+  // The monitor reads the file and confirms c_sub = 1 on the training flight.
+  const CliRun mon = run("monitor --log " + path.string() + " --model " + model.string() +
+                         " --sensor-box 0.005 --stride 10 --horizons 1 --json");
+  ASSERT_EQ(mon.status, 0) << mon.out;
+  const auto mj = nlohmann::json::parse(mon.out);
+  EXPECT_EQ(mj.at("horizons")[0].at("c_sub"), 1.0) << mon.out;
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 #include "tubewatch/io/model_file.hpp"
 #include "tubewatch/monitoring/identify.hpp"
 #include "tubewatch/monitoring/online_monitor.hpp"
+#include "tubewatch/monitoring/online_replay.hpp"
 #include "tubewatch/scene/default_scene.hpp"
 
 namespace tubewatch {
@@ -44,7 +45,7 @@ ReplayCounts replay(const FlightLog& log, const Scene& scene, const UncertainMod
   st.horizon_s = horizon_s;
   st.sensor_box_m = sensor_box_m;
   st.build_budget = build_budget;
-  st.control_period_s = (log.samples.back().t - log.samples.front().t) / static_cast<double>(log.samples.size() - 1);
+  st.control_period_s = online_control_period(log);  // the log's mean sample interval, as replay_online
   OnlineMonitor mon(scene, model, route, st);
   ReplayCounts c;
   const std::vector<OnlineMeasurement> inputs = online_inputs(log, route);

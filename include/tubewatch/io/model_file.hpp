@@ -15,6 +15,10 @@
 //   tau: [[0.3, 0.8], [0.3, 0.8], [0.3, 0.8]]        # s, > 0
 //   beta_v: [[-0.2, 0.2], [-0.2, 0.2], [-0.2, 0.2]]  # m/s^2
 //   v_max: [2, 2, 2]                                 # m/s, a priori |v| bound
+//   latency: [0.27, 0.31]     # optional, s: the command acts this long after it is sent
+//   heading: [0.27, 0.32]     # optional, rad: the drone applies R(heading) u (about z)
+//   u_max: 1                  # optional: |u| bound of commands sent before the known ones
+//   observation: noisy        # optional, any kind: paper (default) | noisy (uncertain_model.hpp)
 //
 // An interval is [lo, hi] (or a single number for a point); the bounds are
 // the doubles nearest to the written decimals, and a written model is read

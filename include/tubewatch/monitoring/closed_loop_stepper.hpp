@@ -45,6 +45,7 @@
 // ki > 0, the non-monotone tick, a finished branch, non-finite bounds) runs the
 // general tick, the original code.
 #include <cstddef>
+#include <span>
 #include <vector>
 
 #include "tubewatch/arithmetic/interval.hpp"
@@ -52,6 +53,7 @@
 #include "tubewatch/control/pi_settings.hpp"
 #include "tubewatch/control/waypoint_tracker.hpp"
 #include "tubewatch/geometry/vec3.hpp"
+#include "tubewatch/monitoring/delay_line.hpp"
 #include "tubewatch/io/flight_log.hpp"
 #include "tubewatch/monitoring/monitor.hpp"
 #include "tubewatch/monitoring/open_loop_tube.hpp"
@@ -115,7 +117,16 @@ class ClosedLoopStepper {
 
   /// One branch: the model's state `start` (its position() is the box), the PI
   /// integral enclosure and the tracker state. Replaces every branch.
-  void reset(const OpenLoopPropagator& start, const PiState<Interval>& pi, const TrackerState& tracker);
+  /// For a lag model with latency or heading (LagVelocityModel::delayed()), t0 is
+  /// the time of `start` and `sent` the commands sent before (in time order, the
+  /// last one at most at t0, the earliest in force at t0 - latency.ub()): each
+  /// tick's acting command is the hull of the commands in force at t - [L]
+  /// (DelayLine), turned by R([psi]). A command sent exactly at t0 (the one the
+  /// controller sent at the tube's start) is used as that tick's command instead
+  /// of the PI law on the box. Commands the line does not know count as any
+  /// command within +-u_max (sound, wide).
+  void reset(const OpenLoopPropagator& start, const PiState<Interval>& pi, const TrackerState& tracker,
+             double t0 = 0.0, std::span<const SentCommand> sent = {});
 
   /// One control period of length [dt] (steps 1-4 of the file comment). Returns an
   /// enclosure of the positions over the whole period; hull() is then the
@@ -137,6 +148,7 @@ class ClosedLoopStepper {
     PositionBox position;
     PiState<Interval> pi;     // not carried by tick_monotone (ki = 0: never used)
     TrackerState tracker;
+    DelayLine line;           // delayed lag model: the commands sent (else empty)
     // The switch thresholds of `tracker` (set_tracker): a squared distance below
     // possibly_below may reach the target, one below certainly_below does.
     double possibly_below = 0.0;
@@ -181,6 +193,11 @@ class ClosedLoopStepper {
   bool proportional_affine_ = false;
   /// Which monotone tick runs (tick_rounding_in_use() at construction).
   TickRounding rounding_ = TickRounding::kBranchless;
+  /// A lag model with latency or heading: the ticks use the branches' delay lines.
+  bool delayed_ = false;
+  /// The time of the current tick's start, enclosed: [t_lo_, t_hi_] (reset's t0
+  /// plus the ticks' [dt], outward-rounded).
+  double t_lo_ = 0.0, t_hi_ = 0.0;
   std::vector<Branch> branches_;
 };
 

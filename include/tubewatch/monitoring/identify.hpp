@@ -186,4 +186,10 @@ PooledScores open_loop_scores(const std::vector<FlightLog>& logs, const Uncertai
 /// range is empty or out of bounds.
 FlightLog slice_log(const FlightLog& log, std::size_t first, std::size_t last);
 
+/// The log without its rows with t - t_first < seconds (an automatic take-off the
+/// model does not cover; ../shared/data/tello-u2is/README.md asks it of data1.txt).
+/// seconds <= 0: the log itself. Throws InputError (naming the log) when fewer
+/// than two rows remain.
+FlightLog drop_first_seconds(const FlightLog& log, double seconds);
+
 }  // namespace tubewatch

@@ -92,6 +92,11 @@ struct MonitorSettings {
   MonitorMode mode = MonitorMode::kOpenLoop;
   std::vector<double> horizons_s{1.0};  ///< each > 0, seconds
   std::size_t stride = 0;               ///< 0: only the restart chain
+  /// Seconds at the log's start used only as history (no tube starts there, no
+  /// comparison is scored): what a monitor needs to know the state before it can
+  /// predict. nullopt (default): warm_up_for(model) (0 except for a model with a
+  /// latency, whose first tubes would depend on commands sent before the log).
+  std::optional<double> warm_up_s;
   double sensor_box_m = 0.002;          ///< half-width of a measurement box, m (>= 0)
   /// Obstacle inflation (m); nullopt: the scene's.
   std::optional<double> inflation_m;
@@ -160,6 +165,12 @@ struct Tube {
   bool reach_possible = false;   ///< the end box meets the way point margin box
   bool may_leave_arena = false;  ///< some box is not inside the arena
   std::size_t branches = 1;      ///< closed loop: way point branches at the end
+  /// Lag model: the measurements before the start contradict the model (the
+  /// velocity contractor's intersection is empty). The tube's boxes (from the a
+  /// priori velocity) still serve the verdicts; with the kNoisy observation its
+  /// comparisons count as neither intersections nor inclusions: the model could not
+  /// explain the flight up to its start.
+  bool model_contradicted = false;
 };
 
 }  // inline namespace monitor_tubes
@@ -169,6 +180,22 @@ struct Scores {
   double c_cap = 0.0, c_sub = 0.0;   ///< NaN when there is no comparison
   double mean_width_m = 0.0, max_width_m = 0.0;
 };
+
+/// The default warm-up of a model (MonitorSettings::warm_up_s): 0 for the affine
+/// and the undelayed lag models (the paper's semantics: a tube from the first
+/// sample), latency.ub() + 0.25 s for a lag model with latency or heading: the
+/// commands acting in its first tubes are then the log's, and the velocity
+/// contractor has 0.25 s of measurements (about 24 samples at 95 Hz).
+double warm_up_for(const UncertainModel& model) noexcept;
+
+/// Whether a measurement counts as inside a tube box (Comparison::inside) under the
+/// model's observation (uncertain_model.hpp): kPaper, the measurement box inside the
+/// tube box; kNoisy, the measured point inside the tube box (equivalently its box
+/// inside the tube box grown by the sensor box: the predicted measurement). Exact.
+inline bool measurement_inside(Observation o, const PositionBox& measurement_box, Vec3 measured,
+                               const PositionBox& tube_box) noexcept {
+  return o == Observation::kNoisy ? box_contains(tube_box, measured) : box_inside(measurement_box, tube_box);
+}
 
 /// c_cap, c_sub and sharpness of a set of comparisons (exact counts; the
 /// fractions are plain double quotients, not guaranteed quantities).

@@ -75,6 +75,7 @@
 #include <cstddef>
 #include <limits>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -83,6 +84,7 @@
 #include "tubewatch/geometry/vec3.hpp"
 #include "tubewatch/io/flight_log.hpp"
 #include "tubewatch/monitoring/closed_loop_stepper.hpp"
+#include "tubewatch/monitoring/delay_line.hpp"
 #include "tubewatch/monitoring/monitor.hpp"
 #include "tubewatch/monitoring/obstacle_sets.hpp"
 #include "tubewatch/monitoring/online_tube.hpp"
@@ -254,6 +256,14 @@ class OnlineMonitor {
   // Records the accepted measurement in history_ and returns the anchor's velocity.
   IntervalVector3 anchor_velocity(const OpenLoopPropagator& predicted, const std::array<double, 3>& p,
                                   const OnlineMeasurement& m);
+  // The command acting on the drone over [t0, t1] from t_ on: held_command_, or,
+  // for a delayed lag model, the hull of the commands sent in force at t - [L],
+  // turned by the heading (DelayLine, rotate_command).
+  IntervalVector3 acting(double t0, double t1) const;
+  // A delayed lag model: records a command sent at t in sent_.
+  void record_sent(double t, const IntervalVector3& u);
+  // The commands in sent_, exported for a tube's stepper (sent_scratch_).
+  std::span<const SentCommand> sent_commands();
 
   Scene scene_;
   UncertainModel model_;
@@ -272,6 +282,9 @@ class OnlineMonitor {
   PiState<Interval> pi_{};
   std::size_t consecutive_outliers_ = 0, outliers_total_ = 0, velocity_contradictions_ = 0;
   VelocityHistory history_;  // the accepted measurements of the recent past
+  bool delayed_ = false;     // a lag model with latency or heading
+  DelayLine sent_;           // delayed: the commands sent, with their times
+  std::array<SentCommand, DelayLine::kCapacity> sent_scratch_{};
   OnlineVerdict verdict_;
   bool have_verdict_ = false;
   bool active_from_restart_ = false;  // the answering tube started at a restart, not yet replaced

@@ -21,6 +21,7 @@
 //
 // Storage: a ring of ticks reserved up front; drop_before() forgets the past.
 #include <cstddef>
+#include <span>
 #include <limits>
 #include <vector>
 
@@ -49,8 +50,10 @@ class OnlineTube {
 
   /// Starts a new tube at t from `anchor`; the first tick holds `first_command`
   /// (an enclosure of the command acting until the next control loop).
+  /// For a delayed lag model `sent` holds the commands sent up to t (the
+  /// stepper's delay line, ClosedLoopStepper::reset).
   void start(const OpenLoopPropagator& anchor, double t, const IntervalVector3& first_command,
-             const PiState<Interval>& pi, const TrackerState& tracker);
+             const PiState<Interval>& pi, const TrackerState& tracker, std::span<const SentCommand> sent = {});
   void clear() noexcept { started_ = false; head_ = 0; ticks_.clear(); }
   bool started() const noexcept { return started_; }
 

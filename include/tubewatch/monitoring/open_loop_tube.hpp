@@ -37,6 +37,7 @@
 // by 2 ulps on each side.
 #include <array>
 #include <cstddef>
+#include <vector>
 
 #include "tubewatch/io/flight_log.hpp"
 #include "tubewatch/monitoring/position_box.hpp"
@@ -65,6 +66,25 @@ Interval lag_axis_advance(const Interval& dt, const LagStepCoefficients& c, cons
 /// OpenLoopPropagator uses it on each axis; identification calls it on one axis.
 Interval lag_axis_step(const Interval& dt, const Interval& ku, const Interval& tau, const Interval& beta_v,
                        Interval& w, Interval& v) noexcept;
+
+/// R([psi]) [u]: the command box turned by the heading offset about z (x' = c u_x - s u_y,
+/// y' = s u_x + c u_y, z' = u_z with c, s the enclosures of cos and sin over [psi]):
+/// an outward-rounded enclosure of R(psi) u for every psi in [psi] and u in [u].
+IntervalVector3 rotate_command(const Interval& heading, const IntervalVector3& u) noexcept;
+
+/// The commands of a log as the drone feels them under the lag model's latency and
+/// heading: element k (k < samples) encloses R(psi) u(t - L) for every t in
+/// [t_k, t_{k+1}] (the last sample: t = t_k), every L in [L] and psi in [psi], where
+/// u(s) is the logged command j on [t_j, t_{j+1}) and, before t_0, any command with
+/// |u_i| <= u_max. Proof: s = t - L ranges over [t_k - L_hi, t_{k+1} - L_lo], whose
+/// ends are computed outward (a wider range only adds commands); u is piecewise
+/// constant, so u(s) is one of the commands active somewhere in that range, all of
+/// which the hull holds; rotate_command then encloses R(psi) of the hull. A
+/// command that changes within the step is covered too: the lag's closed form with
+/// an interval forcing encloses every forcing function with values in it
+/// (lag_axis_advance: the weights of the convolution are positive). Without
+/// latency or heading (model.delayed() false) the logged command itself, exactly.
+std::vector<IntervalVector3> acting_commands(const FlightLog& log, const LagVelocityModel& model);
 
 /// The set of positions (and, for the lag model, velocities) of a tube at the
 /// current time, advanced one held command at a time.
@@ -115,6 +135,11 @@ class VelocityHistory {
   /// Widens the newest entry's command by `command` (hull): a command that also acted
   /// after it, before the next measurement (a missing sample, an outlier rejected).
   void widen_last_command(const IntervalVector3& command) noexcept;
+  /// Replaces the newest entry's command (a delayed model's acting command over the
+  /// newest entry's interval, known once the next measurement's time is).
+  void set_last_command(const IntervalVector3& command) noexcept {
+    if (size_ > 0) u_[slot(0)] = command;
+  }
   std::size_t size() const noexcept { return size_; }
   /// Entry i back from the newest (0 = newest), i < size().
   double t(std::size_t back) const noexcept { return t_[slot(back)]; }
@@ -168,7 +193,15 @@ Interval lag_axis_velocity_enclosure(const VelocityHistory& history, std::size_t
 
 /// The same enclosure at sample s of a log, from samples s-64 .. s (the log's
 /// commands, exact, held over each sample): lag_velocity_enclosure on those.
+/// *contradicted (when given) is set when the measurements contradict the model
+/// (the contractor's intersection is empty on some axis: that axis then gets the
+/// a priori box).
 IntervalVector3 lag_initial_velocity(const FlightLog& log, std::size_t s, double sensor_box_m,
-                                     const LagVelocityModel& model);
+                                     const LagVelocityModel& model, bool* contradicted = nullptr);
+/// The same with the acting commands of the log given (acting_commands(log, model)):
+/// each history entry carries the command acting from its time to the next sample's.
+IntervalVector3 lag_initial_velocity(const FlightLog& log, const std::vector<IntervalVector3>& acting,
+                                     std::size_t s, double sensor_box_m, const LagVelocityModel& model,
+                                     bool* contradicted = nullptr);
 
 }  // namespace tubewatch

@@ -19,5 +19,9 @@ std::size_t tube_end(const FlightLog& log, std::size_t s, double horizon_s, cons
 
 /// The start samples, ascending: the restart chain from 0 and every stride-th sample.
 std::vector<std::size_t> tube_starts(const FlightLog& log, double horizon_s, const MonitorSettings& settings);
+/// The same after a warm-up: the chain starts at the first sample with
+/// t >= t_0 + warm_up_s, and the stride's starts before it are left out.
+std::vector<std::size_t> tube_starts(const FlightLog& log, double horizon_s, const MonitorSettings& settings,
+                                     double warm_up_s);
 
 }  // namespace tubewatch

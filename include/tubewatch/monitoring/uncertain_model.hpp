@@ -12,6 +12,16 @@
 //      [k] (m/s) per command unit, [tau] seconds (> 0), [beta_v] m/s^2, per axis;
 //      [v_max] an a priori bound of |v| per axis (m/s), used to enclose the
 //      initial velocity soundly (see lag_initial_velocity in open_loop_tube.hpp).
+//    With a latency [L] and a heading offset [psi] it is the drone model of
+//    issue 12 (docs/identification.md, "The drone model"):
+//      v' = ([k] o R([psi]) u(t - [L]) - v) / [tau] + [d],   w' = v
+//      R(psi) the rotation about z by psi (the driver's frame to the arena's, as
+//      the simulator applies it: drone_dynamics.hpp body_to_arena), o the
+//      per-axis product, L the command latency (s), [d] = [beta_v]. L and psi
+//      are the airframe's and the radio link's: one unknown value per tube; a
+//      tube encloses every L in [L] and psi in [psi] (acting_command in
+//      open_loop_tube.hpp takes the hull over them, which also covers values
+//      that change within a tube).
 //
 // ParameterVariation says what the interval parameters mean over one tube:
 //   kConstant      one unknown value of each parameter for the whole tube
@@ -31,6 +41,24 @@
 namespace tubewatch {
 
 enum class ParameterVariation { kConstant, kPerSample };
+
+/// How a measurement relates to the model's position (what c_sub compares):
+///  * kPaper: the paper's scores as printed: the measurement box p +- r must lie
+///    inside the tube box. A tube of the true position started from p_s +- r
+///    then has to grow by the noise of p - p_s at once, so a model identified
+///    with c_sub = 1 turns the sensor noise into a velocity (~2r/dt,
+///    docs/identification.md);
+///  * kNoisy: the measurement is the true position plus an error of at most r
+///    per axis (the sensor box), p = w + n. The tube encloses the TRUE position;
+///    the prediction of the measurement is the tube grown by r. A comparison is
+///    an inclusion when the measurement box lies inside that prediction, i.e.
+///    when the measured point lies in the tube, and an intersection when the
+///    measurement box meets the tube (the measurement is consistent with the
+///    model: c_cap < 1 falsifies the model or the sensor bound).
+enum class Observation { kPaper, kNoisy };
+
+/// "paper" / "noisy".
+const char* to_string(Observation o) noexcept;
 
 using IntervalVector3 = std::array<Interval, 3>;
 using IntervalMatrix3 = std::array<std::array<Interval, 3>, 3>;  ///< row-major: [row][col]
@@ -57,19 +85,36 @@ struct LagVelocityModel {
   /// A priori bound |v_i| <= v_max[i] (m/s) of the drone's velocity before a tube
   /// starts; only used to enclose the initial velocity (lag_initial_velocity).
   std::array<double, 3> v_max{2.0, 2.0, 2.0};
+  /// The command latency [L], s (lb >= 0): the command sent at t acts from t + L.
+  /// [0, 0]: none.
+  Interval latency{0.0};
+  /// The heading offset [psi], rad: the drone applies R(psi) u. [0, 0]: none.
+  Interval heading{0.0};
+  /// A priori bound |u_i| <= u_max of the commands the drone may have been sent
+  /// before the known history (a tube's first [L] seconds may depend on them);
+  /// driver units (the Tello's stick fraction is at most 1).
+  double u_max = 1.0;
+
+  /// True when latency or heading is not [0, 0] (the acting command is not the
+  /// command sent at the same time).
+  bool delayed() const noexcept {
+    return !(latency.lb() == 0.0 && latency.ub() == 0.0 && heading.lb() == 0.0 && heading.ub() == 0.0);
+  }
 };
 
 struct UncertainModel {
   std::string name;  ///< "paper", a file name, ...
   std::variant<AffineVelocityModel, LagVelocityModel> dynamics;
   ParameterVariation variation = ParameterVariation::kPerSample;
+  Observation observation = Observation::kPaper;
 
   bool is_affine() const noexcept { return std::holds_alternative<AffineVelocityModel>(dynamics); }
   bool is_lag() const noexcept { return std::holds_alternative<LagVelocityModel>(dynamics); }
   const AffineVelocityModel& affine() const { return std::get<AffineVelocityModel>(dynamics); }
   const LagVelocityModel& lag() const { return std::get<LagVelocityModel>(dynamics); }
 
-  /// Throws SettingError when a parameter is empty, unbounded, or tau/v_max not positive.
+  /// Throws SettingError when a parameter is empty, unbounded, tau/v_max/u_max not
+  /// positive, the latency negative or over 5 s, or the heading beyond +-pi.
   void validate() const;
 };
 

@@ -22,6 +22,7 @@
 // 10 ms finite difference is about 0.3 m/s, more than the flight's speed).
 #include <array>
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 #include "tubewatch/io/flight_log.hpp"
@@ -37,6 +38,10 @@ struct CalibrationOptions {
   std::vector<double> latency_grid; ///< candidate latency (s); empty: 0, 0.01, ..., 0.60
   std::size_t stride = 1;           ///< use every stride-th sample as a window start (>= 1)
   bool fit_yaw = true;              ///< also fit DroneDynamics::yaw_offset_rad (else 0)
+  /// Time ranges [from, to) of the log left out of the fit: a window is skipped when
+  /// the data it reads (from its velocity window's start minus the largest latency
+  /// of the grid to its end) meets one of them (held-out blocks of a cross-validation).
+  std::vector<std::pair<double, double>> exclude_s;
 };
 
 /// Per-axis and 3-D root mean square of the horizon-ahead prediction errors (metres).

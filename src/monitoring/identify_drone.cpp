@@ -1,0 +1,492 @@
+// Identification of the drone model (identify_drone.hpp: the method and why it is sound).
+#include "tubewatch/monitoring/identify_drone.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "tubewatch/core/error.hpp"
+#include "tubewatch/monitoring/monitor.hpp"
+#include "tubewatch/monitoring/open_loop_tube.hpp"
+#include "tubewatch/monitoring/tube_windows.hpp"
+#include "tubewatch/simulation/calibration.hpp"
+
+namespace tubewatch {
+
+void DroneIdentifySettings::validate() const {
+  if (!(horizon_s > 0.0) || !std::isfinite(horizon_s)) throw SettingError("horizon: must be a finite number of seconds > 0");
+  if (!(sensor_box_m >= 0.0) || !std::isfinite(sensor_box_m)) throw SettingError("sensor-box: must be a finite half-width >= 0 m");
+  if (blocks < 2) throw SettingError("blocks: the cross-validation needs at least 2 blocks");
+  if (!(v_max > 0.0) || !std::isfinite(v_max)) throw SettingError("v_max: must be a finite speed > 0 m/s");
+  if (!(u_max > 0.0) || !std::isfinite(u_max)) throw SettingError("u_max: must be a finite command bound > 0");
+  if (!(k_margin >= 0.0) || !(tau_margin >= 0.0) || !(tau_margin < 1.0) || !(latency_margin >= 0.0) ||
+      !(heading_margin >= 0.0)) {
+    throw SettingError("margins: k, tau, latency and heading margins must be >= 0 (tau's < 1)");
+  }
+  if (!(d_max > 0.0) || !std::isfinite(d_max)) throw SettingError("d_max: must be a finite acceleration > 0");
+  if (!(margin_factor >= 1.0) || !std::isfinite(margin_factor)) throw SettingError("margin-factor: must be a finite number >= 1");
+  if (warm_up_s && (!(*warm_up_s >= 0.0) || !std::isfinite(*warm_up_s))) {
+    throw SettingError("warm-up: must be a finite number of seconds >= 0");
+  }
+}
+
+namespace {
+
+using BlockFit = DroneIdentification::BlockFit;
+
+// The structural part of a model: the hull of block fits, widened by the margins.
+struct Structure {
+  IntervalVector3 k, tau;
+  Interval latency, heading;
+};
+
+// The intervals around a least-squares centre: k and tau relative, L and psi absolute.
+// `grow` >= 1 scales every margin (the model's inflation, identify_drone.hpp step 3);
+// a larger one gives intervals that contain the smaller one's.
+Structure around(const BlockFit& c, const DroneIdentifySettings& st, std::array<double, 3> axis_grow = {1, 1, 1},
+                 double grow = 1.0) {
+  Structure s{};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double km = std::min(0.9, st.k_margin * axis_grow[i]), tm = std::min(0.9, st.tau_margin * axis_grow[i]);
+    const double k = c.k[i], t = c.tau[i];
+    s.k[i] = Interval(std::min(k * (1.0 - km), k * (1.0 + km)), std::max(k * (1.0 - km), k * (1.0 + km)));
+    s.tau[i] = Interval(t * (1.0 - tm), t * (1.0 + tm));
+  }
+  s.latency = Interval(std::max(0.0, c.latency_s - st.latency_margin * grow), c.latency_s + st.latency_margin * grow);
+  s.heading = Interval(c.heading_rad - st.heading_margin * grow, c.heading_rad + st.heading_margin * grow);
+  return s;
+}
+
+UncertainModel make_model(const Structure& s, const IntervalVector3& d, const DroneIdentifySettings& st) {
+  LagVelocityModel l;
+  l.k = s.k;
+  l.tau = s.tau;
+  l.beta_v = d;
+  l.v_max = {st.v_max, st.v_max, st.v_max};
+  l.latency = s.latency;
+  l.heading = s.heading;
+  l.u_max = st.u_max;
+  UncertainModel m;
+  m.name = "identified-drone";
+  m.dynamics = l;
+  m.variation = ParameterVariation::kConstant;
+  m.observation = Observation::kNoisy;
+  return m;
+}
+
+// A tube of the monitor's open loop on one log: start s, compared samples s+1 .. last.
+struct Window {
+  std::size_t s = 0, last = 0;
+  std::size_t block = 0;  // the block of s
+};
+
+// Everything one log's axis checks need that does not depend on [d].
+struct LogData {
+  const FlightLog* log = nullptr;
+  std::vector<std::size_t> block_start;  // block b covers [block_start[b], block_start[b + 1])
+  std::vector<Window> windows;
+};
+
+// The per-axis open loop of the monitor (monitor.cpp open_loop_tube with a lag
+// model: lag_initial_velocity then OpenLoopPropagator::step, which call the same
+// lag_axis_velocity_enclosure and lag_axis_advance on each axis), for one axis,
+// with the acting commands and the step coefficients precomputed.
+class AxisProblem {
+ public:
+  AxisProblem(const std::vector<LogData>& data, const Structure& s, std::size_t axis, double r, double v_max,
+              double u_max)
+      : data_(&data), axis_(axis), r_(r), v_max_(v_max), k_(s.k[axis]), tau_(s.tau[axis]) {
+    LagVelocityModel l;
+    l.k = s.k;
+    l.tau = s.tau;
+    l.latency = s.latency;
+    l.heading = s.heading;
+    l.u_max = u_max;
+    for (const LogData& d : data) {
+      const FlightLog& log = *d.log;
+      const std::vector<IntervalVector3> acting = acting_commands(log, l);
+      std::vector<Interval> ku(log.samples.size());
+      std::vector<LagStepCoefficients> c(log.samples.size());
+      std::vector<Interval> dt(log.samples.size());
+      for (std::size_t j = 0; j + 1 < log.samples.size(); ++j) {
+        ku[j] = k_ * acting[j][axis];
+        dt[j] = Interval(log.samples[j + 1].t) - Interval(log.samples[j].t);
+        c[j] = lag_step_coefficients(dt[j], tau_);
+      }
+      ku_.push_back(std::move(ku));
+      coeff_.push_back(std::move(c));
+      dt_.push_back(std::move(dt));
+      // The velocity histories of the window starts (lag_initial_velocity's).
+      std::vector<VelocityHistory> h;
+      h.reserve(d.windows.size());
+      for (const Window& w : d.windows) {
+        VelocityHistory vh;
+        const std::size_t first = w.s >= VelocityHistory::kCapacity - 1 ? w.s - (VelocityHistory::kCapacity - 1) : 0;
+        for (std::size_t j = first; j <= w.s; ++j) {
+          const FlightSample& f = log.samples[j];
+          vh.push(f.t, {f.position.x, f.position.y, f.position.z}, acting[j]);
+        }
+        h.push_back(vh);
+      }
+      history_.push_back(std::move(h));
+    }
+  }
+
+  // True when every selected comparison of the axis holds with disturbance [d]
+  // (the measured point inside the tube). `use(log, window)` selects windows,
+  // `last(log, window)` the last compared sample.
+  template <class Use, class Last>
+  bool passes(const Interval& d, Use&& use, Last&& last, double* width_sum = nullptr,
+              std::size_t* count = nullptr) const {
+    for (std::size_t li = 0; li < data_->size(); ++li) {
+      const LogData& ld = (*data_)[li];
+      const FlightLog& log = *ld.log;
+      for (std::size_t wi = 0; wi < ld.windows.size(); ++wi) {
+        const Window& w = ld.windows[wi];
+        if (!use(li, w)) continue;
+        const std::size_t e = last(li, w);
+        // Data that contradict the model's velocity bounds falsify it: the
+        // monitor would fall back to the a priori box, which must not make a
+        // too small [d] pass (it would break the monotone bisection).
+        bool contradicted = false;
+        Interval v = lag_axis_velocity_enclosure(history_[li][wi], axis_, r_, k_, tau_, d, v_max_, 4, &contradicted);
+        if (contradicted) return false;
+        Interval p = Interval(log.samples[w.s].position[static_cast<int>(axis_)]).inflate(r_);
+        for (std::size_t j = w.s; j < e; ++j) {
+          lag_axis_advance(dt_[li][j], coeff_[li][j], ku_[li][j], tau_, d, p, v);
+          const double m = log.samples[j + 1].position[static_cast<int>(axis_)];
+          if (!(p.lb() <= m && m <= p.ub())) return false;
+          if (width_sum != nullptr) {
+            *width_sum += p.ub() - p.lb();
+            ++*count;
+          }
+        }
+      }
+    }
+    return true;
+  }
+
+  // The tightest [d] (symmetric by bisection, then each bound), or nullopt when
+  // even [-d_max, d_max] fails.
+  template <class Use, class Last>
+  std::optional<Interval> tightest(double d_max, bool symmetric, Use&& use, Last&& last) const {
+    auto ok = [&](double lo, double hi) { return passes(Interval(lo, hi), use, last); };
+    if (!ok(-d_max, d_max)) return std::nullopt;
+    double a = 0.0, b = d_max;
+    if (ok(0.0, 0.0)) return Interval(0.0);
+    for (int it = 0; it < 40 && b - a > 1e-4 * b; ++it) {
+      const double m = 0.5 * (a + b);
+      (ok(-m, m) ? b : a) = m;
+    }
+    if (symmetric) return Interval(-b, b);
+    // Each bound on its own, from the symmetric one towards 0.
+    double lo = -b, hi = b;
+    double x = 0.0, y = b;  // raise lo: find the largest lo in [-b, 0] that passes
+    for (int it = 0; it < 30 && y - x > 1e-3 * b; ++it) {
+      const double m = 0.5 * (x + y);
+      (ok(-m, hi) ? y : x) = m;
+    }
+    lo = -y;
+    x = 0.0;
+    y = b;
+    for (int it = 0; it < 30 && y - x > 1e-3 * b; ++it) {
+      const double m = 0.5 * (x + y);
+      (ok(lo, m) ? y : x) = m;
+    }
+    hi = y;
+    return Interval(lo, hi);
+  }
+
+ private:
+  const std::vector<LogData>* data_;
+  std::size_t axis_;
+  double r_, v_max_;
+  Interval k_, tau_;
+  std::vector<std::vector<Interval>> ku_, dt_;
+  std::vector<std::vector<LagStepCoefficients>> coeff_;
+  std::vector<std::vector<VelocityHistory>> history_;
+};
+
+// The least-squares fit of one log (simulation/calibration.hpp), leaving out the
+// time range [from, to) when from < to.
+BlockFit fit_log(const FlightLog& log, double from, double to) {
+  CalibrationOptions o;
+  if (from < to) o.exclude_s.push_back({from, to});
+  const CalibrationResult c = calibrate_dynamics(log, o);
+  BlockFit f;
+  for (std::size_t i = 0; i < 3; ++i) {
+    f.k[i] = c.dynamics.axes[i].gain;
+    f.tau[i] = c.dynamics.axes[i].tau;
+  }
+  f.latency_s = c.dynamics.latency_s;
+  f.heading_rad = c.dynamics.yaw_offset_rad;
+  return f;
+}
+
+// The median of several logs' fits, parameter by parameter (the mean of the middle two).
+BlockFit median_fit(std::vector<BlockFit> fits) {
+  auto median = [&](auto get) {
+    std::vector<double> v;
+    for (const BlockFit& f : fits) v.push_back(get(f));
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  };
+  BlockFit m;
+  for (std::size_t i = 0; i < 3; ++i) {
+    m.k[i] = median([i](const BlockFit& f) { return f.k[i]; });
+    m.tau[i] = median([i](const BlockFit& f) { return f.tau[i]; });
+  }
+  m.latency_s = median([](const BlockFit& f) { return f.latency_s; });
+  m.heading_rad = median([](const BlockFit& f) { return f.heading_rad; });
+  return m;
+}
+
+PooledScores pool(const std::vector<Tube>& tubes, std::size_t first, std::size_t last, PooledScores out,
+                  double* width_sum) {
+  for (const Tube& t : tubes) {
+    if (t.start_sample < first || t.start_sample >= last) continue;
+    ++out.tubes;
+    for (const Comparison& c : t.comparisons) {
+      if (c.sample >= last) continue;
+      ++out.comparisons;
+      if (c.meets) ++out.intersections;
+      if (c.inside) ++out.inclusions;
+      *width_sum += c.box_width_m;
+      out.max_width_m = std::max(out.max_width_m, c.box_width_m);
+    }
+  }
+  return out;
+}
+
+void finish(PooledScores& out, double width_sum) {
+  if (out.comparisons == 0) {
+    out.c_cap = out.c_sub = out.mean_width_m = std::numeric_limits<double>::quiet_NaN();
+    return;
+  }
+  const double n = static_cast<double>(out.comparisons);
+  out.c_cap = static_cast<double>(out.intersections) / n;
+  out.c_sub = static_cast<double>(out.inclusions) / n;
+  out.mean_width_m = width_sum / n;
+}
+
+}  // namespace
+
+PooledScores open_loop_scores_in(const std::vector<FlightLog>& logs, const std::vector<std::size_t>& first,
+                                 const std::vector<std::size_t>& last, const UncertainModel& model,
+                                 double horizon_s, std::size_t stride, double sensor_box_m, double warm_up_s) {
+  if (first.size() != logs.size() || last.size() != logs.size()) {
+    throw SettingError("open_loop_scores_in: one sample range per log is needed");
+  }
+  PooledScores out;
+  double width_sum = 0.0;
+  for (std::size_t i = 0; i < logs.size(); ++i) {
+    if (logs[i].samples.size() < 2) continue;
+    Scene scene;  // no obstacle: the scores do not depend on the scene
+    scene.arena = {{-1e6, -1e6, -1e6}, {1e6, 1e6, 1e6}};
+    scene.inflation = 0.0;
+    MonitorSettings st;
+    st.mode = MonitorMode::kOpenLoop;
+    st.horizons_s = {horizon_s};
+    st.stride = stride;
+    st.sensor_box_m = sensor_box_m;
+    st.warm_up_s = warm_up_s;
+    st.keep_steps = false;
+    const HorizonResult r = monitor_horizon(logs[i], scene, model, st, horizon_s);
+    out = pool(r.tubes, first[i], last[i], out, &width_sum);
+  }
+  finish(out, width_sum);
+  return out;
+}
+
+DroneIdentification identify_drone(const std::vector<FlightLog>& logs, const DroneIdentifySettings& st) {
+  st.validate();
+  if (logs.empty()) throw SettingError("identify: at least one flight log is needed");
+  DroneIdentification out;
+  out.logs = logs.size();
+
+  const std::size_t B = st.blocks;
+
+  // 1. Blocks over each whole log; the least-squares centre of every fold (each
+  // log fitted without the fold's block, then the median over logs) and of all.
+  std::vector<LogData> data(logs.size());
+  for (std::size_t li = 0; li < logs.size(); ++li) {
+    const FlightLog& log = logs[li];
+    const std::size_t n = log.samples.size();
+    if (n < B * 200) {
+      throw InputError({log.source, 0, "samples"},
+                       "too short for " + std::to_string(B) + " blocks of at least 200 samples");
+    }
+    LogData& d = data[li];
+    d.log = &log;
+    for (std::size_t b = 0; b <= B; ++b) d.block_start.push_back(n * b / B);
+  }
+  auto centre_without = [&](std::size_t skip) {
+    std::vector<BlockFit> f;
+    for (std::size_t li = 0; li < logs.size(); ++li) {
+      const FlightLog& log = logs[li];
+      double from = 0.0, to = 0.0;
+      if (skip < B) {
+        from = log.samples[data[li].block_start[skip]].t;
+        to = skip + 1 < B ? log.samples[data[li].block_start[skip + 1]].t : log.samples.back().t + 1.0;
+      }
+      try {
+        f.push_back(fit_log(log, from, to));
+      } catch (const InputError&) {
+        throw InputError({log.source, 0, "samples"}, "too short for the least-squares fit without block " +
+                                                         std::to_string(skip));
+      }
+    }
+    const BlockFit c = median_fit(f);
+    out.block_fits.push_back(c);
+    return c;
+  };
+  std::vector<BlockFit> centres;  // per fold, then all
+  for (std::size_t b = 0; b <= B; ++b) centres.push_back(centre_without(b));
+  const Structure all = around(centres[B], st);
+  // The warm-up the monitor uses for the final model (warm_up_for), for every fold too.
+  const double warm_up = st.warm_up_s.value_or(all.latency.ub() + 0.25);
+
+  // The monitor's windows after the warm-up, each in the block of its start.
+  for (std::size_t li = 0; li < logs.size(); ++li) {
+    const FlightLog& log = logs[li];
+    LogData& d = data[li];
+    MonitorSettings ms;
+    ms.stride = st.stride;
+    for (const std::size_t s : tube_starts(log, st.horizon_s, ms, warm_up)) {
+      bool truncated = false;
+      Window w;
+      w.s = s;
+      w.last = tube_end(log, s, st.horizon_s, ms.variant, &truncated);
+      const auto it = std::upper_bound(d.block_start.begin(), d.block_start.end(), s);
+      w.block = std::min(static_cast<std::size_t>(it - d.block_start.begin()) - 1, B - 1);
+      d.windows.push_back(w);
+    }
+  }
+  // The last sample a window may compare when its block's end must not be crossed.
+  auto block_end = [&](std::size_t li, const Window& w) {
+    return std::min(w.last, data[li].block_start[w.block + 1] - 1);
+  };
+  // Per axis: the margin scale of k and tau (candidates times the settings'
+  // margins) whose tightest [d] gives the narrowest mean tube on the axis over the
+  // selected windows. Returns the scale and [d]. One candidate, the settings'
+  // own margins (about the least-squares fit's resolution): choosing narrower
+  // ones by the training width fits the intervals to the training flight (with
+  // 1/4, 1/2, 1, 2 the search took 1/4 on every axis, and data1.txt missed more).
+  struct AxisFit {
+    double scale = 1.0;
+    Interval d;
+  };
+  static constexpr std::array<double, 1> kScales{1.0};
+  auto fit_axis = [&](const BlockFit& centre, std::size_t i, auto&& use, auto&& last) {
+    AxisFit best;
+    double best_width = std::numeric_limits<double>::infinity();
+    for (const double g : kScales) {
+      std::array<double, 3> ag{1, 1, 1};
+      ag[i] = g;
+      const AxisProblem p(data, around(centre, st, ag), i, st.sensor_box_m, st.v_max, st.u_max);
+      const std::optional<Interval> di = p.tightest(st.d_max, st.symmetric_disturbance, use, last);
+      if (!di) continue;
+      double sum = 0.0;
+      std::size_t n = 0;
+      p.passes(*di, use, last, &sum, &n);
+      const double width = n > 0 ? sum / static_cast<double>(n) : 0.0;
+      if (width < best_width) {
+        best_width = width;
+        best = {g, *di};
+      }
+    }
+    if (!std::isfinite(best_width)) {
+      throw ValidationError(std::string("identify: no disturbance up to ") + std::to_string(st.d_max) +
+                            " m/s^2 explains the " + "xyz"[i] + " axis with these k, tau, latency and heading");
+    }
+    return best;
+  };
+
+  // 3. The folds.
+  std::array<double, 3> extra_lo{}, extra_hi{};
+  PooledScores cv;
+  double cv_width = 0.0;
+  for (std::size_t b = 0; b < B; ++b) {
+    auto outside = [&](std::size_t, const Window& w) { return w.block != b; };
+    auto in_block = [&](std::size_t, const Window& w) { return w.block == b; };
+    std::array<double, 3> ag{};
+    IntervalVector3 d{};
+    DroneFold fold;
+    fold.block = b;
+    for (std::size_t i = 0; i < 3; ++i) {
+      const AxisFit f = fit_axis(centres[b], i, outside, block_end);
+      ag[i] = f.scale;
+      d[i] = f.d;
+      // What the block needs beyond the fold's [d]: its own tightest [d] with the
+      // fold's structure, bound by bound (0 when inside).
+      const AxisProblem p(data, around(centres[b], st, ag), i, st.sensor_box_m, st.v_max, st.u_max);
+      const std::optional<Interval> db = p.tightest(st.d_max, st.symmetric_disturbance, in_block, block_end);
+      const Interval dbi = db ? *db : Interval(-st.d_max, st.d_max);
+      fold.extra_lo[i] = std::max(0.0, d[i].lb() - dbi.lb());
+      fold.extra_hi[i] = std::max(0.0, dbi.ub() - d[i].ub());
+      extra_lo[i] = std::max(extra_lo[i], fold.extra_lo[i]);
+      extra_hi[i] = std::max(extra_hi[i], fold.extra_hi[i]);
+    }
+    std::vector<std::size_t> first, last;
+    for (const LogData& ld : data) {
+      first.push_back(ld.block_start[b]);
+      last.push_back(ld.block_start[b + 1]);
+    }
+    fold.held_out = open_loop_scores_in(logs, first, last, make_model(around(centres[b], st, ag), d, st),
+                                        st.horizon_s, st.stride, st.sensor_box_m, warm_up);
+    cv.comparisons += fold.held_out.comparisons;
+    cv.intersections += fold.held_out.intersections;
+    cv.inclusions += fold.held_out.inclusions;
+    cv.tubes += fold.held_out.tubes;
+    if (fold.held_out.comparisons > 0) {
+      cv_width += fold.held_out.mean_width_m * static_cast<double>(fold.held_out.comparisons);
+      cv.max_width_m = std::max(cv.max_width_m, fold.held_out.max_width_m);
+    }
+    out.folds.push_back(fold);
+  }
+  finish(cv, cv_width);
+  out.cross_validated = cv;
+
+  // 2. The final model on every block, every window whole, [d] widened by the margin.
+  std::array<double, 3> ag{};
+  IntervalVector3 d{}, widened{};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const AxisFit f = fit_axis(
+        centres[B], i, [](std::size_t, const Window&) { return true; },
+        [](std::size_t, const Window& w) { return w.last; });
+    ag[i] = f.scale;
+    d[i] = f.d;
+    out.margin_lo[i] = st.margin_factor * extra_lo[i];
+    out.margin_hi[i] = st.margin_factor * extra_hi[i];
+    // Outward: a wider [d] keeps every inclusion (monotone).
+    widened[i] = Interval((Interval(d[i].lb()) - Interval(out.margin_lo[i])).lb(),
+                          (Interval(d[i].ub()) + Interval(out.margin_hi[i])).ub());
+    // The resolution floor: a disturbance that moves the drone by r over the horizon
+    // (the lag's response to a constant acceleration d is tau d (H - g(H)),
+    // g(H) = tau (1 - exp(-H / tau))), which no comparison can tell from noise.
+    const double tau = centres[B].tau[i], H = st.horizon_s;
+    const double response = tau * (H - tau * (1.0 - std::exp(-H / tau)));
+    out.resolution_floor[i] = response > 0.0 ? st.sensor_box_m / response : 0.0;
+    widened[i] |= Interval(-out.resolution_floor[i], out.resolution_floor[i]);
+  }
+  out.margin_scales = ag;
+  out.model_unscaled = make_model(around(centres[B], st, ag), d, st);
+  out.model = make_model(around(centres[B], st, ag), widened, st);
+
+  // The proof: the monitor's own open loop on every training log.
+  std::vector<std::size_t> first(logs.size(), 0), last;
+  for (const FlightLog& log : logs) last.push_back(log.samples.size());
+  out.training = open_loop_scores_in(logs, first, last, out.model, st.horizon_s, st.stride, st.sensor_box_m, warm_up);
+  if (out.training.inclusions != out.training.comparisons) {
+    throw ValidationError("identify: the monitor does not confirm c_sub = 1 on the training logs (" +
+                          std::to_string(out.training.inclusions) + " of " +
+                          std::to_string(out.training.comparisons) + ")");
+  }
+  out.tubes = out.training.tubes;
+  out.comparisons = out.training.comparisons;
+  return out;
+}
+
+}  // namespace tubewatch
