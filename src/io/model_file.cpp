@@ -218,7 +218,11 @@ std::string model_to_yaml(const UncertainModel& model) {
     o << "beta: " << vector_text(a.beta) << "   # m/s\n";
   } else {
     const LagVelocityModel& l = model.lag();
-    o << "kind: lag               # v' = ([k] u - v) / [tau] + [beta_v],  w' = v\n";
+    if (l.delayed()) {
+      o << "kind: lag               # v' = ([k] o R(heading) u(t - latency) - v) / [tau] + [beta_v],  w' = v\n";
+    } else {
+      o << "kind: lag               # v' = ([k] u - v) / [tau] + [beta_v],  w' = v\n";
+    }
     write_name(o, model.name);
     o << "parameters: " << (model.variation == ParameterVariation::kConstant ? "constant" : "per-sample") << '\n';
     o << "k: " << vector_text(l.k) << "   # (m/s) per command unit\n";

@@ -44,17 +44,26 @@ struct Structure {
 // The intervals around a least-squares centre: k and tau relative, L and psi absolute.
 // `grow` >= 1 scales every margin (the model's inflation, identify_drone.hpp step 3);
 // a larger one gives intervals that contain the smaller one's.
-Structure around(const BlockFit& c, const DroneIdentifySettings& st, std::array<double, 3> axis_grow = {1, 1, 1},
+// The least-squares fits of the training logs, as the smallest and largest value
+// of each parameter over them (one log: both the same).
+struct FitSpan {
+  BlockFit lo, hi;
+};
+
+// The intervals: the span of the fits widened by the margins (k and tau relative,
+// L and psi absolute); `axis_grow` scales one axis's k and tau margins.
+Structure around(const FitSpan& c, const DroneIdentifySettings& st, std::array<double, 3> axis_grow = {1, 1, 1},
                  double grow = 1.0) {
   Structure s{};
   for (std::size_t i = 0; i < 3; ++i) {
     const double km = std::min(0.9, st.k_margin * axis_grow[i]), tm = std::min(0.9, st.tau_margin * axis_grow[i]);
-    const double k = c.k[i], t = c.tau[i];
-    s.k[i] = Interval(std::min(k * (1.0 - km), k * (1.0 + km)), std::max(k * (1.0 - km), k * (1.0 + km)));
-    s.tau[i] = Interval(t * (1.0 - tm), t * (1.0 + tm));
+    const double a = c.lo.k[i], b = c.hi.k[i];
+    s.k[i] = Interval(std::min({a * (1.0 - km), a * (1.0 + km), b * (1.0 - km), b * (1.0 + km)}),
+                      std::max({a * (1.0 - km), a * (1.0 + km), b * (1.0 - km), b * (1.0 + km)}));
+    s.tau[i] = Interval(c.lo.tau[i] * (1.0 - tm), c.hi.tau[i] * (1.0 + tm));
   }
-  s.latency = Interval(std::max(0.0, c.latency_s - st.latency_margin * grow), c.latency_s + st.latency_margin * grow);
-  s.heading = Interval(c.heading_rad - st.heading_margin * grow, c.heading_rad + st.heading_margin * grow);
+  s.latency = Interval(std::max(0.0, c.lo.latency_s - st.latency_margin * grow), c.hi.latency_s + st.latency_margin * grow);
+  s.heading = Interval(c.lo.heading_rad - st.heading_margin * grow, c.hi.heading_rad + st.heading_margin * grow);
   return s;
 }
 
@@ -224,23 +233,22 @@ BlockFit fit_log(const FlightLog& log, double from, double to) {
   return f;
 }
 
-// The median of several logs' fits, parameter by parameter (the mean of the middle two).
-BlockFit median_fit(std::vector<BlockFit> fits) {
-  auto median = [&](auto get) {
-    std::vector<double> v;
-    for (const BlockFit& f : fits) v.push_back(get(f));
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-  };
-  BlockFit m;
-  for (std::size_t i = 0; i < 3; ++i) {
-    m.k[i] = median([i](const BlockFit& f) { return f.k[i]; });
-    m.tau[i] = median([i](const BlockFit& f) { return f.tau[i]; });
+// The span of several logs' fits, parameter by parameter.
+FitSpan span_of(const std::vector<BlockFit>& fits) {
+  FitSpan sp{fits.front(), fits.front()};
+  for (const BlockFit& f : fits) {
+    for (std::size_t i = 0; i < 3; ++i) {
+      sp.lo.k[i] = std::min(sp.lo.k[i], f.k[i]);
+      sp.hi.k[i] = std::max(sp.hi.k[i], f.k[i]);
+      sp.lo.tau[i] = std::min(sp.lo.tau[i], f.tau[i]);
+      sp.hi.tau[i] = std::max(sp.hi.tau[i], f.tau[i]);
+    }
+    sp.lo.latency_s = std::min(sp.lo.latency_s, f.latency_s);
+    sp.hi.latency_s = std::max(sp.hi.latency_s, f.latency_s);
+    sp.lo.heading_rad = std::min(sp.lo.heading_rad, f.heading_rad);
+    sp.hi.heading_rad = std::max(sp.hi.heading_rad, f.heading_rad);
   }
-  m.latency_s = median([](const BlockFit& f) { return f.latency_s; });
-  m.heading_rad = median([](const BlockFit& f) { return f.heading_rad; });
-  return m;
+  return sp;
 }
 
 PooledScores pool(const std::vector<Tube>& tubes, std::size_t first, std::size_t last, PooledScores out,
@@ -338,11 +346,10 @@ DroneIdentification identify_drone(const std::vector<FlightLog>& logs, const Dro
                                                          std::to_string(skip));
       }
     }
-    const BlockFit c = median_fit(f);
-    out.block_fits.push_back(c);
-    return c;
+    for (const BlockFit& one : f) out.block_fits.push_back(one);
+    return span_of(f);
   };
-  std::vector<BlockFit> centres;  // per fold, then all
+  std::vector<FitSpan> centres;  // per fold, then all
   for (std::size_t b = 0; b <= B; ++b) centres.push_back(centre_without(b));
   const Structure all = around(centres[B], st);
   // The warm-up the monitor uses for the final model (warm_up_for), for every fold too.
@@ -379,7 +386,7 @@ DroneIdentification identify_drone(const std::vector<FlightLog>& logs, const Dro
     Interval d;
   };
   static constexpr std::array<double, 1> kScales{1.0};
-  auto fit_axis = [&](const BlockFit& centre, std::size_t i, auto&& use, auto&& last) {
+  auto fit_axis = [&](const FitSpan& centre, std::size_t i, auto&& use, auto&& last) {
     AxisFit best;
     double best_width = std::numeric_limits<double>::infinity();
     for (const double g : kScales) {
@@ -466,7 +473,7 @@ DroneIdentification identify_drone(const std::vector<FlightLog>& logs, const Dro
     // The resolution floor: a disturbance that moves the drone by r over the horizon
     // (the lag's response to a constant acceleration d is tau d (H - g(H)),
     // g(H) = tau (1 - exp(-H / tau))), which no comparison can tell from noise.
-    const double tau = centres[B].tau[i], H = st.horizon_s;
+    const double tau = 0.5 * (centres[B].lo.tau[i] + centres[B].hi.tau[i]), H = st.horizon_s;
     const double response = tau * (H - tau * (1.0 - std::exp(-H / tau)));
     out.resolution_floor[i] = response > 0.0 ? st.sensor_box_m / response : 0.0;
     widened[i] |= Interval(-out.resolution_floor[i], out.resolution_floor[i]);

@@ -111,8 +111,8 @@ struct DroneIdentification {
   PooledScores training;                ///< the final model's scores on the training logs (c_sub = 1, proved)
   PooledScores cross_validated;         ///< the folds' held-out scores pooled (unscaled fold models)
   std::size_t logs = 0, tubes = 0, comparisons = 0;
-  /// The least-squares centres (k and tau per axis, L, psi): one per fold, in block
-  /// order, then the final one (all blocks).
+  /// The least-squares fits (k and tau per axis, L, psi): for each fold in block
+  /// order, then for all blocks, one per training log.
   struct BlockFit {
     std::array<double, 3> k{}, tau{};
     double latency_s = 0.0, heading_rad = 0.0;
