@@ -38,6 +38,23 @@ FlightLog skip_start(const FlightLog& log, const std::optional<double>& skip) {
   return drop_first_seconds(log, skip.value_or(0.0));
 }
 
+// The training logs (each log, or its first half with --split) and the held-out
+// ones (--validate, and the second halves), each without its first --skip seconds.
+void load_logs(const IdentifyOptions& o, std::vector<FlightLog>* train, std::vector<FlightLog>* held_out) {
+  for (const std::string& f : o.logs) {
+    FlightLog log = skip_start(read_flight_log(f), o.skip);
+    if (o.split) {
+      const std::size_t half = log.samples.size() / 2;
+      if (half < 2) throw InputError({f, 0, "samples"}, "too short to split in two halves");
+      train->push_back(slice_log(log, 0, half));
+      held_out->push_back(slice_log(log, half, log.samples.size()));
+    } else {
+      train->push_back(std::move(log));
+    }
+  }
+  for (const std::string& f : o.validate) held_out->push_back(skip_start(read_flight_log(f), o.skip));
+}
+
 nlohmann::json range_json(const Interval& x) { return nlohmann::json::array({x.lb(), x.ub()}); }
 
 nlohmann::json scores_json(const PooledScores& s) {
@@ -81,18 +98,7 @@ void run_identify(const IdentifyOptions& o) {
   st.validate();
 
   std::vector<FlightLog> train, held_out;
-  for (const std::string& f : o.logs) {
-    FlightLog log = skip_start(read_flight_log(f), o.skip);
-    if (o.split) {
-      const std::size_t half = log.samples.size() / 2;
-      if (half < 2) throw InputError({f, 0, "samples"}, "too short to split in two halves");
-      train.push_back(slice_log(log, 0, half));
-      held_out.push_back(slice_log(log, half, log.samples.size()));
-    } else {
-      train.push_back(std::move(log));
-    }
-  }
-  for (const std::string& f : o.validate) held_out.push_back(skip_start(read_flight_log(f), o.skip));
+  load_logs(o, &train, &held_out);
 
   const auto started = std::chrono::steady_clock::now();
   const Identification id = identify_model(train, st);
@@ -196,17 +202,7 @@ void run_identify_drone(const IdentifyOptions& o) {
     throw SettingError("--parameters: expected per-sample or constant, got '" + o.parameters + "'");
   }
   std::vector<FlightLog> train, held_out;
-  for (const std::string& f : o.logs) {
-    FlightLog log = skip_start(read_flight_log(f), o.skip);
-    if (o.split) {
-      const std::size_t half = log.samples.size() / 2;
-      train.push_back(slice_log(log, 0, half));
-      held_out.push_back(slice_log(log, half, log.samples.size()));
-    } else {
-      train.push_back(std::move(log));
-    }
-  }
-  for (const std::string& f : o.validate) held_out.push_back(skip_start(read_flight_log(f), o.skip));
+  load_logs(o, &train, &held_out);
 
   const auto started = std::chrono::steady_clock::now();
   const DroneIdentification id = identify_drone(train, st);

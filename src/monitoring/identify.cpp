@@ -1,5 +1,6 @@
 // Model identification (identify.hpp gives the method and its proof).
 #include "tubewatch/monitoring/identify.hpp"
+#include "tubewatch/monitoring/identify_drone.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -648,40 +649,10 @@ InclusionCheck check_affine_inclusion(const std::vector<FlightLog>& logs, const 
 
 PooledScores open_loop_scores(const std::vector<FlightLog>& logs, const UncertainModel& model,
                               double horizon_s, std::size_t stride, double sensor_box_m) {
-  PooledScores out;
-  double width_sum = 0.0;
-  for (const FlightLog& log : logs) {
-    if (log.samples.size() < 2) continue;
-    // A scene that only bounds the arena, far away, with no obstacle: the scores
-    // do not depend on the scene, and this keeps the verdict code quiet.
-    Scene scene;
-    scene.arena = {{-1e6, -1e6, -1e6}, {1e6, 1e6, 1e6}};
-    scene.inflation = 0.0;
-    MonitorSettings st;
-    st.mode = MonitorMode::kOpenLoop;
-    st.horizons_s = {horizon_s};
-    st.stride = stride;
-    st.sensor_box_m = sensor_box_m;
-    st.keep_steps = false;
-    const HorizonResult r = monitor_horizon(log, scene, model, st, horizon_s);
-    out.comparisons += r.scores.comparisons;
-    out.intersections += r.scores.intersections;
-    out.inclusions += r.scores.inclusions;
-    out.tubes += r.tubes.size();
-    if (r.scores.comparisons > 0) {
-      width_sum += r.scores.mean_width_m * static_cast<double>(r.scores.comparisons);
-      out.max_width_m = std::max(out.max_width_m, r.scores.max_width_m);
-    }
-  }
-  if (out.comparisons == 0) {
-    out.c_cap = out.c_sub = out.mean_width_m = std::numeric_limits<double>::quiet_NaN();
-    return out;
-  }
-  const double n = static_cast<double>(out.comparisons);
-  out.c_cap = static_cast<double>(out.intersections) / n;
-  out.c_sub = static_cast<double>(out.inclusions) / n;
-  out.mean_width_m = width_sum / n;
-  return out;
+  // Every tube of every log, with the monitor's default warm-up for the model.
+  std::vector<std::size_t> first(logs.size(), 0), last;
+  for (const FlightLog& log : logs) last.push_back(log.samples.size());
+  return open_loop_scores_in(logs, first, last, model, horizon_s, stride, sensor_box_m, warm_up_for(model));
 }
 
 Identification identify_model(const std::vector<FlightLog>& logs, const IdentifySettings& settings) {

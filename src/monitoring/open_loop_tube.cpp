@@ -249,9 +249,13 @@ std::vector<IntervalVector3> acting_commands(const FlightLog& log, const LagVelo
   return out;
 }
 
-IntervalVector3 lag_initial_velocity(const FlightLog& log, const std::vector<IntervalVector3>& acting,
-                                     std::size_t s, double sensor_box_m, const LagVelocityModel& model,
-                                     bool* contradicted) {
+namespace {
+
+// lag_initial_velocity's body: the history of samples s-64 .. s, each with the
+// command command_of(j) acting from its time to the next sample's.
+template <class CommandOf>
+IntervalVector3 initial_velocity(const FlightLog& log, std::size_t s, double sensor_box_m,
+                                 const LagVelocityModel& model, bool* contradicted, CommandOf&& command_of) {
   if (s >= log.samples.size()) {
     return {Interval(-model.v_max[0], model.v_max[0]), Interval(-model.v_max[1], model.v_max[1]),
             Interval(-model.v_max[2], model.v_max[2])};
@@ -260,9 +264,17 @@ IntervalVector3 lag_initial_velocity(const FlightLog& log, const std::vector<Int
   const std::size_t first = s >= VelocityHistory::kCapacity - 1 ? s - (VelocityHistory::kCapacity - 1) : 0;
   for (std::size_t j = first; j <= s; ++j) {
     const FlightSample& f = log.samples[j];
-    h.push(f.t, {f.position.x, f.position.y, f.position.z}, acting[j]);
+    h.push(f.t, {f.position.x, f.position.y, f.position.z}, command_of(j));
   }
   return lag_velocity_enclosure(h, sensor_box_m, model, 4, contradicted);
+}
+
+}  // namespace
+
+IntervalVector3 lag_initial_velocity(const FlightLog& log, const std::vector<IntervalVector3>& acting,
+                                     std::size_t s, double sensor_box_m, const LagVelocityModel& model,
+                                     bool* contradicted) {
+  return initial_velocity(log, s, sensor_box_m, model, contradicted, [&](std::size_t j) { return acting[j]; });
 }
 
 IntervalVector3 lag_initial_velocity(const FlightLog& log, std::size_t s, double sensor_box_m,
@@ -270,18 +282,10 @@ IntervalVector3 lag_initial_velocity(const FlightLog& log, std::size_t s, double
   if (model.delayed()) {
     return lag_initial_velocity(log, acting_commands(log, model), s, sensor_box_m, model, contradicted);
   }
-  if (s >= log.samples.size()) {
-    return {Interval(-model.v_max[0], model.v_max[0]), Interval(-model.v_max[1], model.v_max[1]),
-            Interval(-model.v_max[2], model.v_max[2])};
-  }
-  VelocityHistory h;
-  const std::size_t first = s >= VelocityHistory::kCapacity - 1 ? s - (VelocityHistory::kCapacity - 1) : 0;
-  for (std::size_t j = first; j <= s; ++j) {
-    const FlightSample& f = log.samples[j];
-    h.push(f.t, {f.position.x, f.position.y, f.position.z},
-           {Interval(f.command.x), Interval(f.command.y), Interval(f.command.z)});
-  }
-  return lag_velocity_enclosure(h, sensor_box_m, model, 4, contradicted);
+  return initial_velocity(log, s, sensor_box_m, model, contradicted, [&](std::size_t j) {
+    const Vec3& u = log.samples[j].command;
+    return IntervalVector3{Interval(u.x), Interval(u.y), Interval(u.z)};
+  });
 }
 
 }  // namespace tubewatch

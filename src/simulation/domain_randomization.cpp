@@ -9,18 +9,10 @@
 #include <utility>
 
 #include "tubewatch/core/error.hpp"
+#include "tubewatch/simulation/seed_streams.hpp"
 
 namespace tubewatch {
 namespace {
-
-// SplitMix64, as the simulator derives its noise sources' seeds (flight_simulator.cpp):
-// independent-looking values for each stream of one user seed.
-std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) {
-  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (stream + 1);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
 
 // The randomisation's own master seed, apart from the simulator's streams 1 (wind) and
 // 2 (motion capture) of the same seed: the tag is "DOMRAND" in ASCII.

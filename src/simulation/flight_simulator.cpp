@@ -7,21 +7,10 @@
 
 #include "tubewatch/control/path_follower.hpp"
 #include "tubewatch/core/error.hpp"
+#include "tubewatch/simulation/seed_streams.hpp"
 #include "tubewatch/simulation/drone_plant.hpp"
 
 namespace tubewatch {
-namespace {
-
-// SplitMix64: independent-looking seeds for each noise source from one user seed, so
-// that changing e.g. the wind does not change the motion capture noise sequence.
-std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) {
-  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (stream + 1);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
-}  // namespace
 
 WindSettings SimulatorSettings::default_wind() {
   WindSettings w;
