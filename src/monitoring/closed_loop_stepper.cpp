@@ -199,8 +199,23 @@ template <class R>
 
 }  // namespace
 
+ClosedLoopStepper::ClosedLoopStepper(const ClosedLoopStepper& o)
+    : model_(o.model_), route_(o.route_), sensor_r_(o.sensor_r_), max_branches_(o.max_branches_),
+      proportional_affine_(o.proportional_affine_), rounding_(o.rounding_), delayed_(o.delayed_), t_lo_(o.t_lo_),
+      t_hi_(o.t_hi_), branches_(o.branches_),
+      zono_(o.zono_ ? std::make_unique<ZonotopeClosedLoop>(*o.zono_) : nullptr) {
+  branches_.reserve(2 * max_branches_ + 2);
+}
+
+ClosedLoopStepper& ClosedLoopStepper::operator=(const ClosedLoopStepper& o) {
+  if (this != &o) *this = ClosedLoopStepper(o);
+  return *this;
+}
+
+ClosedLoopStepper::~ClosedLoopStepper() = default;
+
 ClosedLoopStepper::ClosedLoopStepper(const UncertainModel& model, const ClosedLoopRoute& route,
-                                     double sensor_box_m, std::size_t max_branches)
+                                     double sensor_box_m, std::size_t max_branches, bool zonotope)
     : model_(&model), route_(&route), sensor_r_(sensor_box_m), max_branches_(max_branches) {
   branches_.reserve(2 * max_branches + 2);
   rounding_ = tick_rounding_in_use();
@@ -222,6 +237,9 @@ ClosedLoopStepper::ClosedLoopStepper(const UncertainModel& model, const ClosedLo
     if (rounding_ == TickRounding::kUpwardWindow && !a.diagonal) rounding_ = TickRounding::kBranchless;
   }
   delayed_ = model.is_lag() && model.lag().delayed();
+  if (zonotope && ZonotopeClosedLoop::applies(model, route) && std::isfinite(sensor_box_m) && sensor_box_m >= 0.0) {
+    zono_ = std::make_unique<ZonotopeClosedLoop>(model, route, sensor_box_m, max_branches);
+  }
 }
 
 void ClosedLoopStepper::thresholds(const TrackerState& tracker, double* possibly_below,
@@ -240,6 +258,10 @@ void ClosedLoopStepper::set_tracker(Branch& br, const TrackerState& tracker) con
 
 void ClosedLoopStepper::reset(const OpenLoopPropagator& start, const PiState<Interval>& pi,
                               const TrackerState& tracker, double t0, std::span<const SentCommand> sent) {
+  if (zono_) {
+    zono_->reset(start.position(), start.velocity(), tracker, t0, sent);
+    return;
+  }
   branches_.clear();
   branches_.push_back({start, start.position(), pi, tracker, DelayLine{}});
   set_tracker(branches_.back(), tracker);
@@ -680,6 +702,7 @@ void ClosedLoopStepper::merge_equal_trackers() {
 }
 
 PositionBox ClosedLoopStepper::advance(const Interval& dt, bool allow_switch) {
+  if (zono_) return zono_->advance(dt, allow_switch);
   if (allow_switch) {
     switch_waypoints();
     merge_equal_trackers();
@@ -709,12 +732,14 @@ PositionBox ClosedLoopStepper::advance(const Interval& dt, bool allow_switch) {
 }
 
 PositionBox ClosedLoopStepper::hull() const {
+  if (zono_) return zono_->hull();
   PositionBox h = branches_.front().position;
   for (const Branch& b : branches_) h = box_hull(h, b.position);
   return h;
 }
 
 bool ClosedLoopStepper::all_finished() const noexcept {
+  if (zono_) return zono_->all_finished();
   return std::all_of(branches_.begin(), branches_.end(), [](const Branch& b) { return b.tracker.finished; });
 }
 

@@ -177,7 +177,8 @@ std::vector<Tube> closed_loop_tubes(const FlightLog& log, const ObstacleSets& ob
                                     const MonitorSettings& settings, double horizon_s) {
   const Route route = closed_loop_route(log, settings);
   validate(route.pi);
-  ClosedLoopStepper stepper(model, route, settings.sensor_box_m, settings.closed_loop.max_branches);
+  ClosedLoopStepper stepper(model, route, settings.sensor_box_m, settings.closed_loop.max_branches,
+                            settings.closed_loop.zonotope);
   // Each measurement box is compared with ~h * rate tubes: made once.
   std::vector<PositionBox> measured;
   measured.reserve(log.samples.size());

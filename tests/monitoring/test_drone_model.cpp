@@ -303,6 +303,24 @@ TEST(DroneModel, ClosedLoopTubesContainTheTrueFlight) {
   EXPECT_GT(checked, 3000u);
 }
 
+TEST(DroneModel, ZonotopeClosedLoopContainsTheTrueFlight) {
+  // The experimental zonotope tube (zonotope_closed_loop.hpp): sound whatever its width.
+  const UncertainModel m = drone_model();
+  MonitorSettings st;
+  st.mode = MonitorMode::kClosedLoop;
+  st.closed_loop.zonotope = true;
+  st.stride = 23;
+  st.sensor_box_m = 0.005;
+  std::size_t checked = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const TrueFlight f = fly_model(m, 200 + seed, true, 0.0025, 500);
+    const HorizonResult r = monitor_horizon(f.log, open_scene(), m, st, 1.0);
+    checked += check_truth_inside(r, f, 0.0);
+    EXPECT_EQ(r.scores.inclusions, r.scores.comparisons) << "seed " << seed;
+  }
+  EXPECT_GT(checked, 1000u);
+}
+
 TEST(DroneModel, AWrongModelIsCaught) {
   // A flight with little disturbance ([d] = +-0.02 m/s^2), so that the model's
   // other parameters show.

@@ -45,6 +45,7 @@
 // ki > 0, the non-monotone tick, a finished branch, non-finite bounds) runs the
 // general tick, the original code.
 #include <cstddef>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -59,6 +60,7 @@
 #include "tubewatch/monitoring/open_loop_tube.hpp"
 #include "tubewatch/monitoring/position_box.hpp"
 #include "tubewatch/monitoring/uncertain_model.hpp"
+#include "tubewatch/monitoring/zonotope_closed_loop.hpp"
 
 // GCC function multi-versioning exists for x86-64 only; elsewhere one build.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
@@ -112,8 +114,19 @@ class ClosedLoopStepper {
   /// and must not change while it is used (it reads its fixed settings once).
   /// sensor_box_m: the half-width of the measurement noise the controller sees.
   /// max_branches: more distinct tracker states after a merge is a ValidationError.
+  /// With `zonotope` set, for the drone model (a lag model with latency or
+  /// heading) with ki = 0, the tube is a zonotope (zonotope_closed_loop.hpp:
+  /// experimental, off by default: sound, tighter while the way point is certain,
+  /// but it diverges once switching is uncertain).
   ClosedLoopStepper(const UncertainModel& model, const ClosedLoopRoute& route, double sensor_box_m,
-                    std::size_t max_branches);
+                    std::size_t max_branches, bool zonotope = false);
+  ClosedLoopStepper(const ClosedLoopStepper& o);
+  ClosedLoopStepper& operator=(const ClosedLoopStepper& o);
+  ClosedLoopStepper(ClosedLoopStepper&&) noexcept = default;
+  ClosedLoopStepper& operator=(ClosedLoopStepper&&) noexcept = default;
+  ~ClosedLoopStepper();
+  /// True when the zonotope propagation is in use.
+  bool zonotope() const noexcept { return zono_ != nullptr; }
 
   /// One branch: the model's state `start` (its position() is the box), the PI
   /// integral enclosure and the tracker state. Replaces every branch.
@@ -138,7 +151,7 @@ class ClosedLoopStepper {
 
   /// The hull of every branch's position box (an enclosure of the position now).
   PositionBox hull() const;
-  std::size_t branches() const noexcept { return branches_.size(); }
+  std::size_t branches() const noexcept { return zono_ ? zono_->branches() : branches_.size(); }
   /// True when every branch has reached the goal (the flight is over in all of them).
   bool all_finished() const noexcept;
 
@@ -199,6 +212,7 @@ class ClosedLoopStepper {
   /// plus the ticks' [dt], outward-rounded).
   double t_lo_ = 0.0, t_hi_ = 0.0;
   std::vector<Branch> branches_;
+  std::unique_ptr<ZonotopeClosedLoop> zono_;  // the drone model's zonotope, when used
 };
 
 }  // namespace tubewatch

@@ -86,6 +86,9 @@ struct ClosedLoopSettings {
   /// Way point branches (distinct tracker states) a tube may carry; branches
   /// with the same tracker state are always merged (hull). More is a ValidationError.
   std::size_t max_branches = 64;
+  /// The drone model's experimental zonotope tube (zonotope_closed_loop.hpp)
+  /// instead of boxes. Sound; off by default (it diverges after uncertain switches).
+  bool zonotope = false;
 };
 
 struct MonitorSettings {

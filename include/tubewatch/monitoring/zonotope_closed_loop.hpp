@@ -1,0 +1,146 @@
+#pragma once
+// ZonotopeClosedLoop: the closed-loop tube of the drone model (a lag model with
+// latency and heading, uncertain_model.hpp) under the P law (ki = 0), as a
+// zonotope that keeps the correlation between position, velocity and the
+// delayed commands. Why: a box of a damped oscillator's state (position,
+// velocity) wraps at every tick whatever the feedback (the box's width dynamics
+// have a positive eigenvalue), so the box stepper's closed-loop tubes grow with
+// the horizon (docs/identification.md). A zonotope of a linear system does not
+// wrap: the feedback's contraction is kept exactly, and only the model's
+// parameter spread, the latency's uncertainty, saturation and rounding are
+// added each tick as fresh bounded terms.
+//
+// The set at a tick: x = c_b + sum_g eps_g G_g, eps_g in [-1, 1], where x is the
+// state (w, v) with the ring of the commands sent, G_g the generators (shared by
+// every way point branch: the linear part of the law, -kp w, is the same for all
+// of them) and c_b the centre of branch b (its targets differ).
+//
+// One tick of length dt (nominal parameters k0, tau0, psi0: the intervals'
+// midpoints):
+//  1. Each branch's command u = kp (target - w - n), n in [-r, r] a fresh
+//     generator per axis. Saturation: clamp(x) = x - sigma(x) with sigma in
+//     [min(0, a + s), max(0, b - s)] for x in [a, b] (sigma is non-decreasing),
+//     a bounded term; a finished branch (after the goal: any command within
+//     +-s) has u = -kp w + sigma with |sigma| <= s + kp max|w| + kp r, which
+//     holds every value of [-s, s] for every eps. The command is pushed into
+//     the ring with its send time.
+//  2. The acting command over [t, t + dt] is a command in force at some time
+//     of [t - L_hi, t + dt - L_lo] (DelayLine's rule): a = u_first + delta(t),
+//     delta in hull(0, u_m - u_first) over the window's commands (plus, before
+//     the known commands, any |u| <= u_max): the first command exactly, the rest
+//     a bounded term (its range from the correlated differences, which are small).
+//  3. The true dynamics v' = (k R(psi) a - v)/tau + d differ from the nominal
+//     (k0 R0 a - v)/tau0 by eta = (k R / tau - k0 R0 / tau0) a - (1/tau - 1/tau0) v,
+//     bounded by interval arithmetic over the parameter box and the ranges of a
+//     and v over the tick. So v' = (F - v)/tau0 with F = k0 R0 u_first + beta(t),
+//     |beta_i| <= k0_i (|R0| delta)_i + tau0_i (|d_i| + |eta_i|), and the exact
+//     solution over the tick is v+ = e v + (1 - e) avg_v(F),
+//     w+ = w + g v + (dt - g) avg_w(F), e = exp(-dt/tau0), g = tau0 (1 - e), two
+//     averages with positive kernels, so beta enters through two fresh
+//     generators per axis, one on v ((1 - e) beta) and one on w ((dt - g) beta).
+//  4. Over the tick, w(t + s) = w + s m with m the mean velocity over [0, s], a
+//     convex combination of v and F values: the over-tick box is
+//     box(w) + [0, dt] hull(range v, range F).
+// Rounding: coefficients are computed in double; every operation's error is
+// bounded (|fl(x) - x| <= 2^-53 |fl(x)| per operation, summed with a factor 8 and
+// an absolute 1e-300 per term for underflow) and added to the fresh generators
+// of the same coordinate at that tick (a sum of independent terms along one
+// coordinate is inside one term whose radius is the sum); the nominal
+// coefficients' own errors (exp) are enclosed by Interval and added likewise.
+// The ranges (sums of |coefficients|) are rounded up. Merging two branches with
+// the same tracker state keeps their midpoint as the centre and adds one
+// generator per coordinate with half their difference (a box hull: sound).
+// (Way points: one set holds every possible tracker state between the earliest
+// and the latest possible one; the command's target is their hull, a bounded
+// term of kp times its half-width each tick. Separate branches sharing the
+// generators needed their bounded terms' maximum over branches, which made the
+// tubes diverge after a few switches.)
+// Reduction: past max_generators the smallest half of the generators is
+// replaced by their box (one generator per coordinate, radius the sum of their
+// |coefficients|): an enclosure (Girard's order reduction, 2005).
+//
+// Tested against sampled flights of the model (test_drone_model.cpp).
+// Status: experimental, off by default (ClosedLoopSettings::zonotope). While the
+// way point is certain the feedback's contraction is kept (on command.txt a 12 s
+// tube's first second stays under 0.03 m with a point model and 1 mm noise).
+// Once a switch is uncertain, the hull of the possible targets enters as a fresh
+// bounded command each tick, which makes switching more uncertain in turn: the
+// tubes diverge after a few switches (wider than the box stepper's from 3 s on).
+// Separate branches, each with its own generators and a sound hull at merges,
+// are the next step.
+#include <array>
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "tubewatch/arithmetic/interval.hpp"
+#include "tubewatch/control/waypoint_tracker.hpp"
+#include "tubewatch/monitoring/delay_line.hpp"
+#include "tubewatch/monitoring/position_box.hpp"
+#include "tubewatch/monitoring/uncertain_model.hpp"
+
+namespace tubewatch {
+
+struct ClosedLoopRoute;
+
+class ZonotopeClosedLoop {
+ public:
+  /// True when the engine applies: a lag model with latency or heading, ki = 0,
+  /// finite settings.
+  static bool applies(const UncertainModel& model, const ClosedLoopRoute& route) noexcept;
+
+  /// `model` and `route` must outlive the engine.
+  ZonotopeClosedLoop(const UncertainModel& model, const ClosedLoopRoute& route, double sensor_box_m,
+                     std::size_t max_branches, std::size_t max_generators = 600);
+
+  /// Starts a tube at t0 from the position box w0 and velocity box v0, with the
+  /// commands sent before (time order; one sent exactly at t0 is that tick's).
+  void reset(const PositionBox& w0, const IntervalVector3& v0, const TrackerState& tracker, double t0,
+             std::span<const SentCommand> sent);
+  /// One control period of length [dt]: an enclosure of the positions over it.
+  PositionBox advance(const Interval& dt, bool allow_switch);
+  /// The hull of the branches' position boxes now.
+  PositionBox hull() const;
+  /// The number of possible tracker states (way point "branches" held in one set).
+  std::size_t branches() const noexcept { return std::max<std::size_t>(1, targets_.size() + (any_finished_ ? 1 : 0)); }
+  bool all_finished() const noexcept { return branches_.front().tracker.finished; }
+  std::size_t generators() const noexcept { return gw_[0].size(); }
+
+ private:
+  static constexpr std::size_t kRing = 64;  // commands kept (send times)
+  struct Branch {
+    std::array<double, 3> w{}, v{};
+    std::array<std::array<double, 3>, kRing> u{};  // centre of each ring entry
+    TrackerState tracker;  // the earliest possible tracker state
+    TrackerState hi;       // the latest possible one
+    double possibly_below = 0.0, certainly_below = 0.0;  // of `tracker`
+    double hi_possibly_below = 0.0;                       // of `hi`
+  };
+  void set_tracker(Branch& b, const TrackerState& t) const;
+  void add_generator(const std::array<double, 3>& w, const std::array<double, 3>& v);
+  std::size_t add_command_generator(std::size_t slot, std::size_t axis, double coef);
+  std::array<double, 3> radius_w() const;
+  std::array<double, 3> radius_v() const;
+  void switch_and_merge();
+  void reduce();
+
+  const UncertainModel* model_;
+  const ClosedLoopRoute* route_;
+  double r_;
+  std::size_t max_branches_, max_generators_;
+  std::array<double, 3> k0_{}, tau0_{}, dmid_{}, drad_{};
+  double psi0_ = 0.0, c0_ = 1.0, s0_ = 0.0;
+  // Generators: w, v coordinates and the ring of command coefficients
+  // (gu_[g * kRing * 3 + slot * 3 + axis]).
+  std::array<std::vector<double>, 3> gw_, gv_;
+  std::vector<double> gu_;
+  // The ring's send times, entries e_first_ .. e_next_ - 1 (slot e % kRing).
+  std::array<double, kRing> t_lo_{}, t_hi_{};
+  std::size_t e_first_ = 0, e_next_ = 0;
+  double now_lo_ = 0.0, now_hi_ = 0.0;
+  std::vector<Branch> branches_;  // one set: every possible tracker state at once
+  std::vector<Vec3> targets_;     // the possible states' targets (not finished)
+  bool any_finished_ = false;     // some possible state is past the goal
+};
+
+}  // namespace tubewatch
