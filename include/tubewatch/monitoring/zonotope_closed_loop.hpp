@@ -50,26 +50,35 @@
 // The ranges (sums of |coefficients|) are rounded up. Merging two branches with
 // the same tracker state keeps their midpoint as the centre and adds one
 // generator per coordinate with half their difference (a box hull: sound).
-// (Way points: one set holds every possible tracker state between the earliest
-// and the latest possible one; the command's target is their hull, a bounded
-// term of kp times its half-width each tick. Separate branches sharing the
-// generators needed their bounded terms' maximum over branches, which made the
-// tubes diverge after a few switches.)
+// Way points: a branch per tracker state, as the box stepper, each with its own
+// generators (a split copies them: the symbols made before it are shared, by id).
+// Two branches with the same tracker state are joined: with shared generators
+// A1, A2, private ones B1, B2 and centres c1, c2, every point of either is
+// c + A s + B1 e1 + B2 e2 + mu (c1 - c2)/2 + mu (A1 - A2)/2 s, mu = +-1, with
+// c = (c1 + c2)/2, A = (A1 + A2)/2: the centres' half difference is one new
+// generator (mu) and mu (A1 - A2)/2 s lies in the box |A1 - A2|/2 1 (one new
+// generator per coordinate; the other branch's private part taken as 0).
+// (A first version held all tracker states in one set with the targets' hull
+// as a fresh bounded command each tick; that made switching more uncertain in
+// turn and the tubes diverged.)
 // Reduction: past max_generators the smallest half of the generators is
 // replaced by their box (one generator per coordinate, radius the sum of their
 // |coefficients|): an enclosure (Girard's order reduction, 2005).
 //
 // Tested against sampled flights of the model (test_drone_model.cpp).
 // Status: experimental, off by default (ClosedLoopSettings::zonotope). While the
-// way point is certain the feedback's contraction is kept (on command.txt a 12 s
-// tube's first second stays under 0.03 m with a point model and 1 mm noise).
-// Once a switch is uncertain, the hull of the possible targets enters as a fresh
-// bounded command each tick, which makes switching more uncertain in turn: the
-// tubes diverge after a few switches (wider than the box stepper's from 3 s on).
-// Separate branches, each with its own generators and a sound hull at merges,
-// are the next step.
+// way point is certain the feedback's contraction is kept (on command.txt, a 3 s
+// tube with the point model and 1 mm noise: 0.15 m at 1.06 s, where the box
+// stepper's is wider). Once branches split and join every tick during an
+// uncertain switch, the joins' boxes (|A1 - A2|/2 over every ring coordinate)
+// and the reductions' boxes accumulate and the tube diverges within about 2 s.
+// Next: joins that keep the difference as generators in the shared symbols
+// instead of a box, and reductions that respect the feedback's structure
+// (reduce in the closed loop's modal coordinates).
 #include <array>
+#include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -101,28 +110,47 @@ class ZonotopeClosedLoop {
   PositionBox advance(const Interval& dt, bool allow_switch);
   /// The hull of the branches' position boxes now.
   PositionBox hull() const;
-  /// The number of possible tracker states (way point "branches" held in one set).
-  std::size_t branches() const noexcept { return std::max<std::size_t>(1, targets_.size() + (any_finished_ ? 1 : 0)); }
-  bool all_finished() const noexcept { return branches_.front().tracker.finished; }
-  std::size_t generators() const noexcept { return gw_[0].size(); }
+  std::size_t branches() const noexcept { return branches_.size(); }
+  bool all_finished() const noexcept {
+    for (const Branch& b : branches_) {
+      if (!b.tracker.finished) return false;
+    }
+    return true;
+  }
+  /// The generators of the largest branch.
+  std::size_t generators() const noexcept {
+    std::size_t g = 0;
+    for (const Branch& b : branches_) g = std::max(g, b.z.size());
+    return g;
+  }
 
  private:
   static constexpr std::size_t kRing = 64;  // commands kept (send times)
-  struct Branch {
+  // One way point branch's set: centre, generators and their symbols' ids (shared
+  // by two branches for the generators made before they split).
+  struct Zono {
     std::array<double, 3> w{}, v{};
     std::array<std::array<double, 3>, kRing> u{};  // centre of each ring entry
-    TrackerState tracker;  // the earliest possible tracker state
-    TrackerState hi;       // the latest possible one
-    double possibly_below = 0.0, certainly_below = 0.0;  // of `tracker`
-    double hi_possibly_below = 0.0;                       // of `hi`
+    std::array<std::vector<double>, 3> gw, gv;
+    std::vector<double> gu;                        // gu[g * kRing * 3 + slot * 3 + axis]
+    std::vector<std::uint64_t> id;
+    std::size_t size() const noexcept { return id.size(); }
+  };
+  struct Branch {
+    Zono z;
+    TrackerState tracker;
+    double possibly_below = 0.0, certainly_below = 0.0;
   };
   void set_tracker(Branch& b, const TrackerState& t) const;
-  void add_generator(const std::array<double, 3>& w, const std::array<double, 3>& v);
-  std::size_t add_command_generator(std::size_t slot, std::size_t axis, double coef);
-  std::array<double, 3> radius_w() const;
-  std::array<double, 3> radius_v() const;
+  void add_generator(Zono& z, const std::array<double, 3>& w, const std::array<double, 3>& v);
+  void add_command_generator(Zono& z, std::size_t slot, std::size_t axis, double coef);
+  static std::array<double, 3> radius_w(const Zono& z);
+  static std::array<double, 3> radius_v(const Zono& z);
   void switch_and_merge();
-  void reduce();
+  void join(Zono& into, const Zono& from);
+  void reduce(Zono& z);
+  // One branch's tick after the command push: returns its over-tick box.
+  PositionBox tick(Branch& b, const Interval& dt, const std::vector<std::size_t>& window, bool unknown);
 
   const UncertainModel* model_;
   const ClosedLoopRoute* route_;
@@ -130,17 +158,12 @@ class ZonotopeClosedLoop {
   std::size_t max_branches_, max_generators_;
   std::array<double, 3> k0_{}, tau0_{}, dmid_{}, drad_{};
   double psi0_ = 0.0, c0_ = 1.0, s0_ = 0.0;
-  // Generators: w, v coordinates and the ring of command coefficients
-  // (gu_[g * kRing * 3 + slot * 3 + axis]).
-  std::array<std::vector<double>, 3> gw_, gv_;
-  std::vector<double> gu_;
-  // The ring's send times, entries e_first_ .. e_next_ - 1 (slot e % kRing).
+  std::uint64_t next_id_ = 0;
+  // The ring's send times (the same for every branch), entries e_first_ .. e_next_ - 1.
   std::array<double, kRing> t_lo_{}, t_hi_{};
   std::size_t e_first_ = 0, e_next_ = 0;
   double now_lo_ = 0.0, now_hi_ = 0.0;
-  std::vector<Branch> branches_;  // one set: every possible tracker state at once
-  std::vector<Vec3> targets_;     // the possible states' targets (not finished)
-  bool any_finished_ = false;     // some possible state is past the goal
+  std::vector<Branch> branches_;
 };
 
 }  // namespace tubewatch
