@@ -70,17 +70,19 @@ void ZonotopeClosedLoop::set_tracker(Branch& b, const TrackerState& t) const {
   b.certainly_below = m2.lb() * (1.0 - 1e-12);
 }
 
-void ZonotopeClosedLoop::add_generator(Zono& z, const std::array<double, 3>& w, const std::array<double, 3>& v) {
+void ZonotopeClosedLoop::add_generator(Zono& z, const std::array<double, 3>& w, const std::array<double, 3>& v,
+                                       std::uint64_t id) {
   for (std::size_t i = 0; i < 3; ++i) {
     z.gw[i].push_back(w[i]);
     z.gv[i].push_back(v[i]);
   }
   z.gu.resize(z.gu.size() + kRing * 3, 0.0);
-  z.id.push_back(next_id_++);
+  z.id.push_back(id == kFresh ? next_id_++ : id);
 }
 
-void ZonotopeClosedLoop::add_command_generator(Zono& z, std::size_t slot, std::size_t axis, double coef) {
-  add_generator(z, {0, 0, 0}, {0, 0, 0});
+void ZonotopeClosedLoop::add_command_generator(Zono& z, std::size_t slot, std::size_t axis, double coef,
+                                               std::uint64_t id) {
+  add_generator(z, {0, 0, 0}, {0, 0, 0}, id);
   z.gu[((z.size() - 1) * kRing + slot) * 3 + axis] = coef;
 }
 
@@ -125,6 +127,7 @@ void ZonotopeClosedLoop::reset(const PositionBox& w0, const IntervalVector3& v0,
   }
   now_lo_ = now_hi_ = t0;
   e_first_ = e_next_ = 0;
+  ticks_ = 0;
   const std::size_t skip = sent.size() > kRing ? sent.size() - kRing : 0;
   for (std::size_t k = skip; k < sent.size(); ++k) {
     const std::size_t slot = e_next_ % kRing;
@@ -353,22 +356,41 @@ PositionBox ZonotopeClosedLoop::advance(const Interval& dt, bool allow_switch) {
         // The law's range over the set (noise and rounding included), outward.
         const double rx = (Interval(kp) * Interval(rw[i] + r_)).ub() * (1.0 + 1e-12) + rounding;
         const Interval x = around(xc, rx);
-        double centre = xc, rad = rounding;
+        double centre = xc, rad = rounding, lambda = 1.0;
         if (b.tracker.finished) {
           // After the goal: any command within +-s, written as the law's generator
           // part plus a term that holds [-s, s] for every value of the symbols.
           centre = 0.0;
           rad = (Interval(s) + Interval(kp) * Interval(rw[i])).ub() + rounding;
         } else if (!(x.lb() >= -s && x.ub() <= s)) {
-          const Interval sig(std::min(0.0, (x.lb() + Interval(s)).lb()), std::max(0.0, (x.ub() - Interval(s)).ub()));
-          double sc = 0.0, sr = 0.0;
-          centre_radius(sig, &sc, &sr);
-          centre = xc - sc;
-          rad = sr + rounding + kErr * std::fabs(sc);
+          // Saturation: clamp(x) = lambda x + rho(x) over x in [a, b], lambda the
+          // chord's slope (a double; any value is sound), rho piecewise linear, so
+          // its extremes are at a, b and the kinks -s, s inside: an enclosure that
+          // keeps (a fraction lambda of) the feedback instead of a residual
+          // independent of x, which would grow with the set.
+          const double lo = x.lb(), hi = x.ub();
+          const double flo = std::clamp(lo, -s, s), fhi = std::clamp(hi, -s, s);
+          lambda = hi > lo ? (fhi - flo) / (hi - lo) : 0.0;
+          lambda = std::clamp(lambda, 0.0, 1.0);
+          Interval rho = Interval::empty();
+          for (double p : {lo, hi, -s, s}) {
+            if (p < lo || p > hi) continue;
+            rho |= Interval(std::clamp(p, -s, s)) - Interval(lambda) * Interval(p);
+          }
+          // rho holds clamp(x) - lambda x; with x = xc + (generators), the centre is
+          // lambda xc + mid(rho) (its rounding added).
+          double rc = 0.0, rr = 0.0;
+          centre_radius(rho, &rc, &rr);
+          centre = lambda * xc + rc;
+          rad = rr + lambda * rounding + kErr * (std::fabs(centre) + std::fabs(lambda * xc)) + kTiny;
+          for (std::size_t g = 0; g < G0; ++g) z.gu[(g * kRing + slot) * 3 + i] *= lambda;
+          rad += kErr * lambda * up(err[i], G0);
         }
         z.u[slot][i] = centre;
-        if (r_ > 0.0 && !b.tracker.finished) add_command_generator(z, slot, i, (Interval(kp) * Interval(r_)).ub());
-        if (rad > 0.0) add_command_generator(z, slot, i, rad);
+        if (r_ > 0.0 && !b.tracker.finished) {
+          add_command_generator(z, slot, i, (Interval(kp) * Interval(r_)).ub() * lambda * (1.0 + kErr), tick_id(i));
+        }
+        if (rad > 0.0) add_command_generator(z, slot, i, rad, tick_id(3 + i));
       }
     }
   }
@@ -394,6 +416,7 @@ PositionBox ZonotopeClosedLoop::advance(const Interval& dt, bool allow_switch) {
   }
   now_lo_ = (Interval(now_lo_) + Interval(dt.lb())).lb();
   now_hi_ = (Interval(now_hi_) + Interval(dt.ub())).ub();
+  ++ticks_;
   const PositionBox end = hull();
   for (std::size_t i = 0; i < 3; ++i) over[i] |= end[i];
   return over;
@@ -529,9 +552,9 @@ PositionBox ZonotopeClosedLoop::tick(Branch& b, const Interval& dt, const std::v
   for (std::size_t i = 0; i < 3; ++i) {
     std::array<double, 3> c{0, 0, 0};
     c[i] = ((1.0 - E[i]) * Interval(beta[i])).ub() + up(err_v[i], G) + cerr_v[i];
-    if (c[i] > 0.0) add_generator(z, {0, 0, 0}, c);
+    if (c[i] > 0.0) add_generator(z, {0, 0, 0}, c, tick_id(6 + i));
     c[i] = (REST[i] * Interval(beta[i])).ub() + up(err_w[i], G) + cerr_w[i];
-    if (c[i] > 0.0) add_generator(z, c, {0, 0, 0});
+    if (c[i] > 0.0) add_generator(z, c, {0, 0, 0}, tick_id(9 + i));
   }
   return over;
 }

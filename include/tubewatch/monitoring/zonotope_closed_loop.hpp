@@ -18,9 +18,9 @@
 // One tick of length dt (nominal parameters k0, tau0, psi0: the intervals'
 // midpoints):
 //  1. Each branch's command u = kp (target - w - n), n in [-r, r] a fresh
-//     generator per axis. Saturation: clamp(x) = x - sigma(x) with sigma in
-//     [min(0, a + s), max(0, b - s)] for x in [a, b] (sigma is non-decreasing),
-//     a bounded term; a finished branch (after the goal: any command within
+//     generator per axis. Saturation: clamp(x) = lambda x + rho(x) for x in
+//     [a, b], lambda the chord's slope and rho's extremes at a, b and the kinks
+//     (a linear enclosure that keeps a fraction lambda of the feedback); a finished branch (after the goal: any command within
 //     +-s) has u = -kp w + sigma with |sigma| <= s + kp max|w| + kp r, which
 //     holds every value of [-s, s] for every eps. The command is pushed into
 //     the ring with its send time.
@@ -52,6 +52,12 @@
 // generator per coordinate with half their difference (a box hull: sound).
 // Way points: a branch per tracker state, as the box stepper, each with its own
 // generators (a split copies them: the symbols made before it are shared, by id).
+// The terms a tick adds (its measurement noise, saturation residual, disturbance
+// and rounding, per axis) get the same symbol in every branch: the noise at a
+// tick is one value whichever branch is the true one, and a join must not count
+// it twice (with fresh symbols per branch, each join doubled every term since the
+// split, and the tubes diverged). Sharing a symbol between branches is sound
+// whatever it stands for: the join's enclosure below holds for any symbols.
 // Two branches with the same tracker state are joined: with shared generators
 // A1, A2, private ones B1, B2 and centres c1, c2, every point of either is
 // c + A s + B1 e1 + B2 e2 + mu (c1 - c2)/2 + mu (A1 - A2)/2 s, mu = +-1, with
@@ -142,8 +148,13 @@ class ZonotopeClosedLoop {
     double possibly_below = 0.0, certainly_below = 0.0;
   };
   void set_tracker(Branch& b, const TrackerState& t) const;
-  void add_generator(Zono& z, const std::array<double, 3>& w, const std::array<double, 3>& v);
-  void add_command_generator(Zono& z, std::size_t slot, std::size_t axis, double coef);
+  // A generator with a fresh unique symbol, or with `id` (kTickId: the symbols of a
+  // tick's noise, saturation and disturbance terms, the same in every branch).
+  void add_generator(Zono& z, const std::array<double, 3>& w, const std::array<double, 3>& v,
+                     std::uint64_t id = kFresh);
+  void add_command_generator(Zono& z, std::size_t slot, std::size_t axis, double coef, std::uint64_t id = kFresh);
+  static constexpr std::uint64_t kFresh = ~std::uint64_t{0};
+  std::uint64_t tick_id(std::size_t code) const noexcept { return (ticks_ << 4) | code; }
   static std::array<double, 3> radius_w(const Zono& z);
   static std::array<double, 3> radius_v(const Zono& z);
   void switch_and_merge();
@@ -158,7 +169,8 @@ class ZonotopeClosedLoop {
   std::size_t max_branches_, max_generators_;
   std::array<double, 3> k0_{}, tau0_{}, dmid_{}, drad_{};
   double psi0_ = 0.0, c0_ = 1.0, s0_ = 0.0;
-  std::uint64_t next_id_ = 0;
+  std::uint64_t next_id_ = std::uint64_t{1} << 62;  // unique symbols (joins, reductions, starts)
+  std::uint64_t ticks_ = 0;                          // ticks since reset, for tick_id
   // The ring's send times (the same for every branch), entries e_first_ .. e_next_ - 1.
   std::array<double, kRing> t_lo_{}, t_hi_{};
   std::size_t e_first_ = 0, e_next_ = 0;
