@@ -259,14 +259,21 @@ void ZonotopeClosedLoop::switch_and_merge() {
   }
 }
 
-void ZonotopeClosedLoop::reduce(Zono& z) {
-  const std::size_t G = z.size();
+void ZonotopeClosedLoop::reduce_all() {
+  std::size_t largest = 0;
+  for (std::size_t k = 0; k < branches_.size(); ++k) {
+    if (branches_[k].z.size() > branches_[largest].z.size()) largest = k;
+  }
+  const Zono& ref = branches_[largest].z;
+  const std::size_t G = ref.size();
   if (G <= max_generators_) return;
+  // The symbols to reduce: the smaller half in the largest branch, the same ids in
+  // every branch (a join then sees the boxes, and what is left, as shared).
   std::vector<double> norm(G, 0.0);
   for (std::size_t g = 0; g < G; ++g) {
     double s = 0.0;
-    for (std::size_t i = 0; i < 3; ++i) s += std::fabs(z.gw[i][g]) + std::fabs(z.gv[i][g]);
-    for (std::size_t k = 0; k < kRing * 3; ++k) s += std::fabs(z.gu[g * kRing * 3 + k]);
+    for (std::size_t i = 0; i < 3; ++i) s += std::fabs(ref.gw[i][g]) + std::fabs(ref.gv[i][g]);
+    for (std::size_t k = 0; k < kRing * 3; ++k) s += std::fabs(ref.gu[g * kRing * 3 + k]);
     norm[g] = s;
   }
   std::vector<std::size_t> order(G);
@@ -274,8 +281,25 @@ void ZonotopeClosedLoop::reduce(Zono& z) {
   const std::size_t drop = G / 2;
   std::nth_element(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(drop), order.end(),
                    [&](std::size_t a, std::size_t b) { return norm[a] < norm[b]; });
+  std::vector<std::uint64_t> ids;
+  for (std::size_t k = 0; k < drop; ++k) ids.push_back(ref.id[order[k]]);
+  std::sort(ids.begin(), ids.end());
+  const std::uint64_t base = next_id_;
+  next_id_ += 6 + kRing * 3;
+  for (Branch& b : branches_) reduce(b.z, ids, base);
+}
+
+void ZonotopeClosedLoop::reduce(Zono& z, const std::vector<std::uint64_t>& ids, std::uint64_t base) {
+  const std::size_t G = z.size();
   std::vector<char> reduced(G, 0);
-  for (std::size_t k = 0; k < drop; ++k) reduced[order[k]] = 1;
+  std::size_t count = 0;
+  for (std::size_t g = 0; g < G; ++g) {
+    if (std::binary_search(ids.begin(), ids.end(), z.id[g])) {
+      reduced[g] = 1;
+      ++count;
+    }
+  }
+  if (count == 0) return;
   // Their box: one generator per coordinate, radius the sum of |coefficients|.
   std::array<double, 3> bw{}, bv{};
   std::vector<double> bu(kRing * 3, 0.0);
@@ -309,15 +333,15 @@ void ZonotopeClosedLoop::reduce(Zono& z) {
   z.id.resize(out);
   for (std::size_t i = 0; i < 3; ++i) {
     std::array<double, 3> c{0, 0, 0};
-    c[i] = up(bw[i], drop);
-    if (bw[i] > 0.0) add_generator(z, c, {0, 0, 0});
-    c[i] = up(bv[i], drop);
-    if (bv[i] > 0.0) add_generator(z, {0, 0, 0}, c);
+    c[i] = up(bw[i], count);
+    if (bw[i] > 0.0) add_generator(z, c, {0, 0, 0}, base + i);
+    c[i] = up(bv[i], count);
+    if (bv[i] > 0.0) add_generator(z, {0, 0, 0}, c, base + 3 + i);
   }
   for (std::size_t e = e_first_; e < e_next_; ++e) {
     const std::size_t slot = e % kRing;
     for (std::size_t i = 0; i < 3; ++i) {
-      if (bu[slot * 3 + i] > 0.0) add_command_generator(z, slot, i, up(bu[slot * 3 + i], drop));
+      if (bu[slot * 3 + i] > 0.0) add_command_generator(z, slot, i, up(bu[slot * 3 + i], count), base + 6 + slot * 3 + i);
     }
   }
 }
@@ -412,8 +436,8 @@ PositionBox ZonotopeClosedLoop::advance(const Interval& dt, bool allow_switch) {
     const PositionBox o = tick(b, dt, window, unknown);
     for (std::size_t i = 0; i < 3; ++i) over[i] = first ? o[i] : (over[i] | o[i]);
     first = false;
-    reduce(b.z);
   }
+  reduce_all();
   now_lo_ = (Interval(now_lo_) + Interval(dt.lb())).lb();
   now_hi_ = (Interval(now_hi_) + Interval(dt.ub())).ub();
   ++ticks_;

@@ -67,9 +67,12 @@
 // (A first version held all tracker states in one set with the targets' hull
 // as a fresh bounded command each tick; that made switching more uncertain in
 // turn and the tubes diverged.)
-// Reduction: past max_generators the smallest half of the generators is
-// replaced by their box (one generator per coordinate, radius the sum of their
-// |coefficients|): an enclosure (Girard's order reduction, 2005).
+// Reduction: past max_generators the smallest half of the generators (chosen in
+// the largest branch, the same symbols in every branch) is replaced by their box
+// (one generator per coordinate, radius the sum of their |coefficients|, the same
+// symbol per coordinate in every branch): an enclosure (Girard's order
+// reduction, 2005). Reducing each branch on its own left a join with a branch's
+// box and the other's originals, both counted.
 //
 // Tested against sampled flights of the model (test_drone_model.cpp).
 // Status: experimental, off by default (ClosedLoopSettings::zonotope). While the
@@ -159,7 +162,10 @@ class ZonotopeClosedLoop {
   static std::array<double, 3> radius_v(const Zono& z);
   void switch_and_merge();
   void join(Zono& into, const Zono& from);
-  void reduce(Zono& z);
+  // Reduction: the same symbols in every branch (chosen in the largest), boxed
+  // into generators with the same ids (base + coordinate).
+  void reduce_all();
+  void reduce(Zono& z, const std::vector<std::uint64_t>& ids, std::uint64_t base);
   // One branch's tick after the command push: returns its over-tick box.
   PositionBox tick(Branch& b, const Interval& dt, const std::vector<std::size_t>& window, bool unknown);
 
