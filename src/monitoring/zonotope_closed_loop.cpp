@@ -452,40 +452,6 @@ PositionBox ZonotopeClosedLoop::tick(Branch& b, const Interval& dt, const std::v
   Zono& z = b.z;
   const std::size_t G = z.size();
   const std::array<double, 3> rw = radius_w(z), rv = radius_v(z);
-  // The generator part of the first command in force, and the ranges of the others' differences.
-  std::array<std::vector<double>, 3> ag;
-  std::array<double, 3> ra{};
-  for (std::size_t i = 0; i < 3; ++i) ag[i].assign(G, 0.0);
-  const std::size_t first = window.empty() ? kRing : window.front();
-  if (first != kRing) {
-    for (std::size_t g = 0; g < G; ++g) {
-      for (std::size_t i = 0; i < 3; ++i) {
-        ag[i][g] = z.gu[(g * kRing + first) * 3 + i];
-        ra[i] += std::fabs(ag[i][g]);
-      }
-    }
-    for (std::size_t i = 0; i < 3; ++i) ra[i] = up(ra[i], G);
-  }
-  std::array<double, 3> ac{};
-  std::array<Interval, 3> delta{Interval(0.0), Interval(0.0), Interval(0.0)}, A{};
-  for (std::size_t i = 0; i < 3; ++i) ac[i] = first != kRing ? z.u[first][i] : 0.0;
-  for (std::size_t m = 1; m < window.size(); ++m) {
-    std::array<double, 3> d{};
-    for (std::size_t g = 0; g < G; ++g) {
-      for (std::size_t i = 0; i < 3; ++i) d[i] += std::fabs(z.gu[(g * kRing + window[m]) * 3 + i] - ag[i][g]);
-    }
-    for (std::size_t i = 0; i < 3; ++i) {
-      const double dr = up(d[i], G) * (1.0 + kErr);
-      // u_m - u_first: the centres' difference (outward) and the generators' part.
-      delta[i] |= (Interval(z.u[window[m]][i]) - Interval(ac[i])) + Interval(-dr, dr);
-    }
-  }
-  for (std::size_t i = 0; i < 3; ++i) {
-    const Interval first_range = around(ac[i], ra[i]);
-    if (unknown) delta[i] |= Interval(-l.u_max, l.u_max) - first_range;
-    A[i] = first_range + delta[i];
-  }
-
   // The nominal coefficients, and their enclosures over [dt].
   const Interval dt_pos(std::max(0.0, dt.lb()), dt.ub());
   const double dtm = 0.5 * (dt_pos.lb() + dt_pos.ub());
@@ -499,6 +465,84 @@ PositionBox ZonotopeClosedLoop::tick(Branch& b, const Interval& dt, const std::v
     GG[i] = Interval(tau0_[i]) * (1.0 - E[i]);
     REST[i] = dt_pos - GG[i];
   }
+  // The acting command over the tick, for the velocity's kernel and the position's:
+  // u_0 + sum_m Lambda(theta_m) (u_m - u_{m-1}) over the window's commands, theta_m
+  // the time after the tick's start at which command m takes over (its send time
+  // plus [L]), Lambda the share of the kernel's mass after theta (decreasing in
+  // theta: its range from theta's ends). The midpoint of Lambda is kept exactly
+  // (linear in the generators), its radius times |u_m - u_{m-1}| is a bounded term.
+  std::array<std::vector<double>, 3> agv, agw;
+  for (std::size_t i = 0; i < 3; ++i) {
+    agv[i].assign(G, 0.0);
+    agw[i].assign(G, 0.0);
+  }
+  std::array<double, 3> acv{}, acw{}, dv{}, dw{};
+  std::array<Interval, 3> A{};
+  const std::size_t first = window.empty() ? kRing : window.front();
+  auto entry_range = [&](std::size_t slot, std::size_t i) {
+    double r = 0.0;
+    for (std::size_t g = 0; g < G; ++g) r += std::fabs(z.gu[(g * kRing + slot) * 3 + i]);
+    return around(z.u[slot][i], up(r, G));
+  };
+  for (std::size_t i = 0; i < 3; ++i) {
+    A[i] = first != kRing ? entry_range(first, i) : Interval(0.0);
+    if (first != kRing) {
+      acv[i] = acw[i] = z.u[first][i];
+      for (std::size_t g = 0; g < G; ++g) agv[i][g] = agw[i][g] = z.gu[(g * kRing + first) * 3 + i];
+    }
+  }
+  for (std::size_t m = 1; m < window.size(); ++m) {
+    const std::size_t sm = window[m], sp = window[m - 1];
+    const double th_lo = std::max(0.0, ((Interval(t_lo_[sm]) + Interval(l.latency.lb())) - Interval(now_hi_)).lb());
+    const double th_hi = std::min(dt_pos.ub(), ((Interval(t_hi_[sm]) + Interval(l.latency.ub())) - Interval(now_lo_)).ub());
+    for (std::size_t i = 0; i < 3; ++i) {
+      const Interval tau(tau0_[i]);
+      auto lam_v = [&](double th) {
+        if (th >= dt_pos.ub()) return Interval(0.0);
+        const Interval rem = dt_pos - Interval(std::max(0.0, th));
+        return ((1.0 - exp_enclosure(-(rem / tau))) / (1.0 - E[i])) & Interval(0.0, 1.0);
+      };
+      auto lam_w = [&](double th) {
+        if (th >= dt_pos.ub()) return Interval(0.0);
+        const Interval rem = dt_pos - Interval(std::max(0.0, th));
+        return ((rem - tau * (1.0 - exp_enclosure(-(rem / tau)))) / REST[i]) & Interval(0.0, 1.0);
+      };
+      Interval Lv = th_lo > th_hi ? Interval(0.0, 1.0) : (lam_v(th_hi) | lam_v(th_lo));
+      Interval Lw = th_lo > th_hi ? Interval(0.0, 1.0) : (lam_w(th_hi) | lam_w(th_lo));
+      if (Lv.is_empty()) Lv = Interval(0.0, 1.0);
+      if (Lw.is_empty()) Lw = Interval(0.0, 1.0);
+      const double mv = 0.5 * (Lv.lb() + Lv.ub()), mw = 0.5 * (Lw.lb() + Lw.ub());
+      const double rvl = std::max(Lv.ub() - mv, mv - Lv.lb()) * (1.0 + kErr);
+      const double rwl = std::max(Lw.ub() - mw, mw - Lw.lb()) * (1.0 + kErr);
+      double dmag = 0.0, errv = 0.0, errw = 0.0;
+      for (std::size_t g = 0; g < G; ++g) {
+        const double dgi = z.gu[(g * kRing + sm) * 3 + i] - z.gu[(g * kRing + sp) * 3 + i];
+        agv[i][g] += mv * dgi;
+        agw[i][g] += mw * dgi;
+        dmag += std::fabs(dgi);
+        errv += std::fabs(agv[i][g]);
+        errw += std::fabs(agw[i][g]);
+      }
+      const double dc = z.u[sm][i] - z.u[sp][i];
+      acv[i] += mv * dc;
+      acw[i] += mw * dc;
+      const double dm = (up(dmag, G) + std::fabs(dc)) * (1.0 + 4 * kErr);
+      // The bounded parts, and every rounding of the accumulations above.
+      dv[i] += rvl * dm + kErr * (4.0 * up(errv, G) + std::fabs(acv[i]) + dm) + kTiny;
+      dw[i] += rwl * dm + kErr * (4.0 * up(errw, G) + std::fabs(acw[i]) + dm) + kTiny;
+      A[i] |= entry_range(sm, i);
+    }
+  }
+  if (unknown) {
+    for (std::size_t i = 0; i < 3; ++i) {
+      // Before the known commands, any command within +-u_max may be in force.
+      const double extra = (Interval(-l.u_max, l.u_max) - A[i]).mag();
+      dv[i] += extra;
+      dw[i] += extra;
+      A[i] |= Interval(-l.u_max, l.u_max);
+    }
+  }
+
   const Interval c0(c0_), s0(s0_);
   const Interval cp = cos(l.heading), sp = sin(l.heading);
   // The velocity over the tick and eta, by interval arithmetic over the parameter box.
@@ -510,12 +554,15 @@ PositionBox ZonotopeClosedLoop::tick(Branch& b, const Interval& dt, const std::v
     Vj[i] = around(z.v[i], rv[i]);
     Vinf[i] = l.k[i] * RA[i] + l.tau[i] * l.beta_v[i];
   }
-  std::array<Interval, 3> R0d{};
-  R0d[0] = c0 * delta[0] - s0 * delta[1];
-  R0d[1] = s0 * delta[0] + c0 * delta[1];
-  R0d[2] = delta[2];
+  // |R0| times the bounded command parts (the rotation mixes x and y).
+  const std::array<double, 3> Rdv{(Interval(std::fabs(c0_)) * Interval(dv[0]) + Interval(std::fabs(s0_)) * Interval(dv[1])).ub(),
+                                  (Interval(std::fabs(s0_)) * Interval(dv[0]) + Interval(std::fabs(c0_)) * Interval(dv[1])).ub(),
+                                  dv[2]};
+  const std::array<double, 3> Rdw{(Interval(std::fabs(c0_)) * Interval(dw[0]) + Interval(std::fabs(s0_)) * Interval(dw[1])).ub(),
+                                  (Interval(std::fabs(s0_)) * Interval(dw[0]) + Interval(std::fabs(c0_)) * Interval(dw[1])).ub(),
+                                  dw[2]};
   PositionBox over{};
-  std::array<double, 3> beta{}, Fc{}, cerr_v{}, cerr_w{};
+  std::array<double, 3> beta_v{}, beta_w{}, cerr_v{}, cerr_w{};
   for (std::size_t i = 0; i < 3; ++i) {
     const Interval vdot = (Vinf[i] - Vj[i]) / l.tau[i];
     const Interval Vt = Vj[i] | (Vj[i] + Interval(0.0, dt_pos.ub()) * vdot);
@@ -531,42 +578,51 @@ PositionBox ZonotopeClosedLoop::tick(Branch& b, const Interval& dt, const std::v
     const Interval eta = e_i - (Interval(1.0) / l.tau[i] - Interval(1.0) / Interval(tau0_[i])) * Vt;
     // Over the tick: w + [0, dt] hull(v range, v_inf range).
     over[i] = around(z.w[i], rw[i]) + Interval(0.0, dt_pos.ub()) * (Vt | Vinf[i]);
-    // beta = k0 R0 delta + tau0 (d + eta): its centre into the forcing, its radius a generator.
-    const Interval B = Interval(k0_[i]) * R0d[i] + Interval(tau0_[i]) * (l.beta_v[i] + eta);
+    // tau0 (d + eta): its centre into the forcing; its radius and k0 |R0| times the
+    // commands' bounded parts as generators, through each kernel.
+    const Interval B = Interval(tau0_[i]) * (l.beta_v[i] + eta);
     double bc = 0.0, br = 0.0;
     centre_radius(B, &bc, &br);
-    beta[i] = br;
-    const double rot = i == 0 ? c0_ * ac[0] - s0_ * ac[1] : (i == 1 ? s0_ * ac[0] + c0_ * ac[1] : ac[2]);
-    Fc[i] = k0_[i] * rot + bc;
-    const double ferr = kErr * (k0_[i] * (std::fabs(c0_ * ac[0]) + std::fabs(s0_ * ac[1]) + std::fabs(ac[2])) +
-                                std::fabs(bc) + std::fabs(Fc[i])) + kTiny;
-    const double v1 = e0[i] * z.v[i] + (1.0 - e0[i]) * Fc[i];
-    const double w1 = z.w[i] + g0[i] * z.v[i] + rest0[i] * Fc[i];
-    cerr_v[i] = kErr * (std::fabs(e0[i] * z.v[i]) + std::fabs((1.0 - e0[i]) * Fc[i]) + std::fabs(v1)) +
-                (E[i] - e0[i]).mag() * (std::fabs(z.v[i]) + std::fabs(Fc[i])) + ferr + kTiny;
-    cerr_w[i] = kErr * (std::fabs(z.w[i]) + std::fabs(g0[i] * z.v[i]) + std::fabs(rest0[i] * Fc[i]) + std::fabs(w1)) +
-                (GG[i] - g0[i]).mag() * std::fabs(z.v[i]) + (REST[i] - rest0[i]).mag() * std::fabs(Fc[i]) +
-                rest0[i] * ferr + kTiny;
+    beta_v[i] = (Interval(br) + Interval(k0_[i]) * Interval(Rdv[i])).ub();
+    beta_w[i] = (Interval(br) + Interval(k0_[i]) * Interval(Rdw[i])).ub();
+    const double rotv = i == 0 ? c0_ * acv[0] - s0_ * acv[1] : (i == 1 ? s0_ * acv[0] + c0_ * acv[1] : acv[2]);
+    const double rotw = i == 0 ? c0_ * acw[0] - s0_ * acw[1] : (i == 1 ? s0_ * acw[0] + c0_ * acw[1] : acw[2]);
+    const double Fv = k0_[i] * rotv + bc, Fw = k0_[i] * rotw + bc;
+    const double ferr_v = kErr * (k0_[i] * (std::fabs(c0_ * acv[0]) + std::fabs(s0_ * acv[1]) + std::fabs(acv[2])) +
+                                  std::fabs(bc) + std::fabs(Fv)) + kTiny;
+    const double ferr_w = kErr * (k0_[i] * (std::fabs(c0_ * acw[0]) + std::fabs(s0_ * acw[1]) + std::fabs(acw[2])) +
+                                  std::fabs(bc) + std::fabs(Fw)) + kTiny;
+    const double v1 = e0[i] * z.v[i] + (1.0 - e0[i]) * Fv;
+    const double w1 = z.w[i] + g0[i] * z.v[i] + rest0[i] * Fw;
+    cerr_v[i] = kErr * (std::fabs(e0[i] * z.v[i]) + std::fabs((1.0 - e0[i]) * Fv) + std::fabs(v1)) +
+                (E[i] - e0[i]).mag() * (std::fabs(z.v[i]) + std::fabs(Fv)) + ferr_v + kTiny;
+    cerr_w[i] = kErr * (std::fabs(z.w[i]) + std::fabs(g0[i] * z.v[i]) + std::fabs(rest0[i] * Fw) + std::fabs(w1)) +
+                (GG[i] - g0[i]).mag() * std::fabs(z.v[i]) + (REST[i] - rest0[i]).mag() * std::fabs(Fw) +
+                rest0[i] * ferr_w + kTiny;
     z.v[i] = v1;
     z.w[i] = w1;
   }
-  // The generators: v+ = e v + (1 - e) F, w+ = w + g v + (dt - g) F, F = k0 R0 a_first.
+  // The generators: v+ = e v + (1 - e) F_v, w+ = w + g v + (dt - g) F_w, F = k0 R0 a
+  // with each kernel's acting command.
   std::array<double, 3> err_v{}, err_w{};
   for (std::size_t g = 0; g < G; ++g) {
-    const double ax = ag[0][g], ay = ag[1][g], az = ag[2][g];
-    const std::array<double, 3> rot{c0_ * ax - s0_ * ay, s0_ * ax + c0_ * ay, az};
-    const std::array<double, 3> rot_mag{std::fabs(c0_ * ax) + std::fabs(s0_ * ay),
-                                        std::fabs(s0_ * ax) + std::fabs(c0_ * ay), std::fabs(az)};
+    const std::array<double, 3> rv3{c0_ * agv[0][g] - s0_ * agv[1][g], s0_ * agv[0][g] + c0_ * agv[1][g], agv[2][g]};
+    const std::array<double, 3> rw3{c0_ * agw[0][g] - s0_ * agw[1][g], s0_ * agw[0][g] + c0_ * agw[1][g], agw[2][g]};
+    const std::array<double, 3> mv3{std::fabs(c0_ * agv[0][g]) + std::fabs(s0_ * agv[1][g]),
+                                    std::fabs(s0_ * agv[0][g]) + std::fabs(c0_ * agv[1][g]), std::fabs(agv[2][g])};
+    const std::array<double, 3> mw3{std::fabs(c0_ * agw[0][g]) + std::fabs(s0_ * agw[1][g]),
+                                    std::fabs(s0_ * agw[0][g]) + std::fabs(c0_ * agw[1][g]), std::fabs(agw[2][g])};
     for (std::size_t i = 0; i < 3; ++i) {
-      const double F = k0_[i] * rot[i];
+      const double Fv = k0_[i] * rv3[i], Fw = k0_[i] * rw3[i];
       const double v = z.gv[i][g], w = z.gw[i][g];
-      const double v1 = e0[i] * v + (1.0 - e0[i]) * F;
-      const double w1 = w + g0[i] * v + rest0[i] * F;
-      const double ferr = kErr * (k0_[i] * rot_mag[i] + std::fabs(F));
-      err_v[i] += kErr * (std::fabs(e0[i] * v) + std::fabs((1.0 - e0[i]) * F) + std::fabs(v1)) + ferr +
-                  (E[i] - e0[i]).mag() * (std::fabs(v) + std::fabs(F));
-      err_w[i] += kErr * (std::fabs(w) + std::fabs(g0[i] * v) + std::fabs(rest0[i] * F) + std::fabs(w1)) +
-                  rest0[i] * ferr + (GG[i] - g0[i]).mag() * std::fabs(v) + (REST[i] - rest0[i]).mag() * std::fabs(F);
+      const double v1 = e0[i] * v + (1.0 - e0[i]) * Fv;
+      const double w1 = w + g0[i] * v + rest0[i] * Fw;
+      err_v[i] += kErr * (std::fabs(e0[i] * v) + std::fabs((1.0 - e0[i]) * Fv) + std::fabs(v1) + k0_[i] * mv3[i] +
+                          std::fabs(Fv)) +
+                  (E[i] - e0[i]).mag() * (std::fabs(v) + std::fabs(Fv));
+      err_w[i] += kErr * (std::fabs(w) + std::fabs(g0[i] * v) + std::fabs(rest0[i] * Fw) + std::fabs(w1) +
+                          rest0[i] * (k0_[i] * mw3[i] + std::fabs(Fw))) +
+                  (GG[i] - g0[i]).mag() * std::fabs(v) + (REST[i] - rest0[i]).mag() * std::fabs(Fw);
       z.gv[i][g] = v1;
       z.gw[i][g] = w1;
     }
@@ -575,9 +631,9 @@ PositionBox ZonotopeClosedLoop::tick(Branch& b, const Interval& dt, const std::v
   // (same coordinate: one radius, the sum).
   for (std::size_t i = 0; i < 3; ++i) {
     std::array<double, 3> c{0, 0, 0};
-    c[i] = ((1.0 - E[i]) * Interval(beta[i])).ub() + up(err_v[i], G) + cerr_v[i];
+    c[i] = ((1.0 - E[i]) * Interval(beta_v[i])).ub() + up(err_v[i], G) + cerr_v[i];
     if (c[i] > 0.0) add_generator(z, {0, 0, 0}, c, tick_id(6 + i));
-    c[i] = (REST[i] * Interval(beta[i])).ub() + up(err_w[i], G) + cerr_w[i];
+    c[i] = (REST[i] * Interval(beta_w[i])).ub() + up(err_w[i], G) + cerr_w[i];
     if (c[i] > 0.0) add_generator(z, c, {0, 0, 0}, tick_id(9 + i));
   }
   return over;

@@ -75,16 +75,15 @@
 // box and the other's originals, both counted.
 //
 // Tested against sampled flights of the model (test_drone_model.cpp).
-// Status: experimental, off by default (ClosedLoopSettings::zonotope). While the
-// way point is certain the feedback's contraction is kept (on command.txt, a 3 s
-// tube with the point model and 1 mm noise: 0.15 m at 1.06 s, where the box
-// stepper's is wider). Once branches split and join every tick during an
-// uncertain switch, the joins' boxes (|A1 - A2|/2 over every ring coordinate)
-// and the reductions' boxes accumulate and the tube diverges within about 2 s.
-// Next: joins that keep the difference as generators in the shared symbols
-// instead of a box, and reductions that respect the feedback's structure
-// (reduce in the closed loop's modal coordinates).
-#include <array>
+// Status: experimental, off by default (ClosedLoopSettings::zonotope). With point
+// parameters it keeps the loop's contraction through way point switches: on
+// command.txt, 1 mm noise, a 3 s tube ends 0.37 / 0.04 / 0.02 m wide (x along the
+// path: the switching time's spread), where boxes give metres. With the
+// identified intervals it diverges: the parameters' spread enters each tick as a
+// fresh bounded term proportional to the command's and the velocity's ranges,
+// which feeds the set's size back. Next: the constant parameters as symbols of
+// their own (their first-order effect kept in the generators, only the
+// second-order rest bounded each tick).
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
