@@ -162,6 +162,7 @@ void run_online(const MonitorOptions& o) {
   OnlineReplaySettings st;
   st.horizons_s = parse_horizons(o.horizons);
   st.monitor.sensor_box_m = o.sensor_box;
+  st.warm_up_s = o.warm_up;
   if (o.inflation >= 0.0) st.monitor.inflation_m = o.inflation;
   st.monitor.reach_margin_m = o.reach_margin;
   st.closed_loop.kp = o.kp;
@@ -188,6 +189,8 @@ void run_online(const MonitorOptions& o) {
       e["accepted"] = h.accepted;
       e["alarms"] = h.alarms;
       e["alarm_updates"] = h.alarm_updates;
+      e["warm_up_s"] = h.warm_up_s;
+      e["warm_up_alarm_updates"] = h.warm_up_alarm_updates;
       e["model_failures"] = h.model_failures;
       e["outliers"] = h.outliers;
       e["dropouts"] = h.dropouts;
@@ -238,7 +241,8 @@ void run_online(const MonitorOptions& o) {
               << " alarms (" << h.alarm_updates << " updates collision-possible), " << h.model_failures
               << " model failures, " << h.outliers << " outliers, " << h.dropouts << " dropouts; per update ("
               << r.latency_clock << ") p50 " << std::fixed << std::setprecision(1) << h.p50_us << " us, p99 "
-              << h.p99_us << " us, max " << h.max_us << " us\n"
+              << h.p99_us << " us, max " << h.max_us << " us; warm-up " << std::setprecision(3) << h.warm_up_s
+              << " s (" << h.warm_up_alarm_updates << " updates collision-possible in it, not counted)\n"
               << std::defaultfloat;
   }
   std::cout << std::setprecision(4) << "runtime " << r.runtime_s << " s\n";

@@ -44,6 +44,7 @@ MonitorSettings as_log_monitor_settings(const OnlineReplaySettings& s) {
   m.inflation_m = s.monitor.inflation_m;
   m.reach_margin_m = s.monitor.reach_margin_m;
   m.closed_loop = s.closed_loop;
+  m.warm_up_s = s.warm_up_s;
   m.keep_steps = false;
   return m;
 }
@@ -189,6 +190,8 @@ OnlineReplayResult replay_online(const FlightLog& log, const Scene& scene, const
   }
 
   const double dropout_gap = settings.monitor.dropout_periods * result.control_period_s;
+  const double warm_up = settings.warm_up_s.value_or(warm_up_for(model));
+  for (HorizonRun& h : runs) h.out.warm_up_s = warm_up;
   for (std::size_t s = 0; s < inputs.size(); ++s) {
     const OnlineMeasurement& m = inputs[s];
     const double gap = s == 0 ? 0.0 : m.t - inputs[s - 1].t;
@@ -220,7 +223,13 @@ OnlineReplayResult replay_online(const FlightLog& log, const Scene& scene, const
       h.out.rejected += is_rejection(u.status);
       translate_monitor_events(h);
       if (!is_rejection(u.status)) {
-        record_verdict(h, previous, u.verdict);
+        if (m.t - inputs.front().t < warm_up) {
+          h.out.warm_up_alarm_updates += u.verdict.kind == OnlineVerdictKind::kCollisionPossible;
+        } else {
+          // An alarm that began in the warm-up and goes on is counted at the first
+          // update after it.
+          record_verdict(h, previous, u.verdict);  // the first has no previous one (have_verdict)
+        }
         h.anchor_age_sum += u.verdict.anchor_age_s;
       }
     }

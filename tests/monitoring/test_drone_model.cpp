@@ -11,7 +11,11 @@
 #include <random>
 #include <vector>
 
+#include "support/shared_data.hpp"
 #include "tubewatch/core/error.hpp"
+#include "tubewatch/io/flight_log_csv.hpp"
+#include "tubewatch/monitoring/online_replay.hpp"
+#include "tubewatch/scene/scene_file.hpp"
 #include "tubewatch/io/model_file.hpp"
 #include "tubewatch/monitoring/closed_loop_stepper.hpp"
 #include "tubewatch/monitoring/delay_line.hpp"
@@ -409,6 +413,27 @@ TEST(DroneModel, IdentificationIsPhysicalProvedAndCrossValidated) {
   FlightLog tiny;
   tiny.samples.assign(train.log.samples.begin(), train.log.samples.begin() + 300);
   EXPECT_THROW(identify_drone({tiny}, st), InputError);
+}
+
+// The shipped model (identified on command.txt) replayed online on the authors'
+// flight: its only alarm is the cold start, which the warm-up (latency + 0.25 s)
+// leaves out of the counts; no model failure.
+TEST(DroneModel, OnlineReplayOfTheRealFlightAlarmsOnlyInTheWarmUp) {
+  TW_REQUIRE_SHARED(path, "data/tello-u2is/command.txt");
+  const FlightLog log = read_flight_log(path);
+  const UncertainModel m = load_model(std::string(TUBEWATCH_SOURCE_DIR) + "/examples/models/tello-u2is-drone.yaml");
+  const Scene scene = load_scene(std::string(TUBEWATCH_SOURCE_DIR) + "/examples/scenes/u2is-paper.yaml");
+  OnlineReplaySettings st;
+  st.horizons_s = {1.0};
+  st.monitor.sensor_box_m = 0.005;
+  const OnlineReplayResult r = replay_online(log, scene, m, st);
+  ASSERT_EQ(r.horizons.size(), 1u);
+  EXPECT_EQ(r.horizons[0].model_failures, 0u);
+  EXPECT_EQ(r.horizons[0].alarms, 0u);
+  EXPECT_NEAR(r.horizons[0].warm_up_s, m.lag().latency.ub() + 0.25, 1e-12);
+  st.warm_up_s = 0.0;
+  const OnlineReplayResult cold = replay_online(log, scene, m, st);
+  EXPECT_GE(cold.horizons[0].alarms, 1u);  // the cold start, counted without a warm-up
 }
 
 }  // namespace

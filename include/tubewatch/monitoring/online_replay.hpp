@@ -31,6 +31,7 @@
 //
 // Deterministic: everything but the latencies and runtime_s depends on the inputs only.
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,11 @@ struct OnlineReplaySettings {
   /// final_margin, path; closed_loop_route), and control_rate_hz (0: the log's
   /// mean sample interval). max_branches is not used (monitor.max_branches is).
   ClosedLoopSettings closed_loop;
+  /// Seconds at the log's start during which the monitors are fed but their
+  /// verdicts are not counted (alarms, alarm updates; outliers and model failures
+  /// still are): what a monitor needs to know the state. nullopt: warm_up_for(model)
+  /// (monitor.hpp: the latency + 0.25 s for the drone model, else 0).
+  std::optional<double> warm_up_s;
 
   /// Throws SettingError naming the bad field (the CLI's names: horizons,
   /// sensor-box, inflation, reach-margin, kp, ki, saturation, control-rate).
@@ -93,6 +99,8 @@ struct OnlineHorizonReplay {
   std::size_t accepted = 0;         ///< updates with status accepted
   std::size_t alarms = 0;           ///< transitions into "collision possible"
   std::size_t alarm_updates = 0;    ///< updates with the verdict "collision possible"
+  std::size_t warm_up_alarm_updates = 0;  ///< the same during the warm-up (not in the two above)
+  double warm_up_s = 0.0;                 ///< the warm-up used
   std::size_t model_failures = 0;
   std::size_t outliers = 0;
   std::size_t dropouts = 0;
