@@ -299,7 +299,9 @@ TEST(FlightBagCli, AuthorsFlightFromBagIdentifiesTheSameModelAsTheCsv) {
   };
   const std::string m1 = slurp(csv_model), m2 = slurp(bag_model);
   EXPECT_FALSE(m1.empty());
-  EXPECT_NE(m1.find("alpha:"), std::string::npos);
+  // The default kind, the drone model (latency and heading).
+  EXPECT_NE(m1.find("latency:"), std::string::npos);
+  EXPECT_NE(m1.find("heading:"), std::string::npos);
   EXPECT_EQ(m1, m2);
 }
 
