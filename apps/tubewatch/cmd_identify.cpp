@@ -236,7 +236,6 @@ void run_identify_drone(const IdentifyOptions& o) {
     j["heading_rad"] = range_json(l.heading);
     j["margin_lo"] = id.margin_lo;
     j["margin_hi"] = id.margin_hi;
-    j["margin_scales"] = id.margin_scales;
     j["axes"] = nlohmann::json::array();
     for (std::size_t i = 0; i < 3; ++i) {
       j["axes"].push_back({{"axis", std::string(1, "xyz"[i])},
@@ -286,8 +285,7 @@ void run_identify_drone(const IdentifyOptions& o) {
   }
   std::cout << "  margin added to [d] (" << st.margin_factor << " x the most a left-out block needed): "
             << id.margin_lo[0] << "/" << id.margin_hi[0] << ", " << id.margin_lo[1] << "/" << id.margin_hi[1] << ", "
-            << id.margin_lo[2] << "/" << id.margin_hi[2] << " m/s^2; k, tau margins x" << id.margin_scales[0] << ", x"
-            << id.margin_scales[1] << ", x" << id.margin_scales[2] << "\n";
+            << id.margin_lo[2] << "/" << id.margin_hi[2] << " m/s^2\n";
   if (!held_out.empty()) row("held-out logs (--validate/--split)", on_held);
   std::cout << "model written to " << o.out << " (" << std::setprecision(3) << runtime_s << " s)\n";
 }

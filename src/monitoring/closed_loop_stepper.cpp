@@ -349,9 +349,8 @@ PositionBox ClosedLoopStepper::tick(Branch& br, const Interval& dt) const {
   const LagVelocityModel& lag = model.lag();
   const double keep_after = (Interval(t_lo_) - Interval(lag.latency.ub())).lb();
   if (br.line.newest_t_hi() < t_lo_) br.line.push(t_lo_, t_hi_, u_box, keep_after);
-  const double a = keep_after;
-  const double b = ((Interval(t_hi_) + Interval(dt.ub())) - Interval(lag.latency.lb())).ub();
-  const IntervalVector3 acting = rotate_command(lag.heading, br.line.acting(a, b, lag.u_max));
+  const IntervalVector3 acting =
+      acting_command(br.line, lag, t_lo_, (Interval(t_hi_) + Interval(dt.ub())).ub());
   const PositionBox over = br.prop.step(dt, acting);
   br.position = br.prop.position();
   br.pi = whole.state;

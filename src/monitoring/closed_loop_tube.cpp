@@ -127,10 +127,8 @@ Tube closed_loop_tube(const FlightLog& log, const ObstacleSets& obstacles, const
 
   auto compare = [&](std::size_t j, const PositionBox& box) {
     const PositionBox& mb = measured[j];
-    const bool falsified = tube.model_contradicted && model.observation == Observation::kNoisy;
-    tube.comparisons.push_back({j, log.samples[j].t, !falsified && boxes_meet(mb, box),
-                                !falsified && measurement_inside(model.observation, mb, log.samples[j].position, box),
-                                largest_side(box)});
+    tube.comparisons.push_back(compare_measurement(model.observation, tube.model_contradicted, j, log.samples[j].t,
+                                                   mb, log.samples[j].position, box));
   };
 
   const double period = st.closed_loop.control_rate_hz > 0.0 ? 1.0 / st.closed_loop.control_rate_hz : 0.0;

@@ -41,9 +41,6 @@ struct Structure {
   Interval latency, heading;
 };
 
-// The intervals around a least-squares centre: k and tau relative, L and psi absolute.
-// `grow` >= 1 scales every margin (the model's inflation, identify_drone.hpp step 3);
-// a larger one gives intervals that contain the smaller one's.
 // The least-squares fits of the training logs, as the smallest and largest value
 // of each parameter over them (one log: both the same).
 struct FitSpan {
@@ -51,19 +48,18 @@ struct FitSpan {
 };
 
 // The intervals: the span of the fits widened by the margins (k and tau relative,
-// L and psi absolute); `axis_grow` scales one axis's k and tau margins.
-Structure around(const FitSpan& c, const DroneIdentifySettings& st, std::array<double, 3> axis_grow = {1, 1, 1},
-                 double grow = 1.0) {
+// L and psi absolute).
+Structure around(const FitSpan& c, const DroneIdentifySettings& st) {
   Structure s{};
   for (std::size_t i = 0; i < 3; ++i) {
-    const double km = std::min(0.9, st.k_margin * axis_grow[i]), tm = std::min(0.9, st.tau_margin * axis_grow[i]);
+    const double km = std::min(0.9, st.k_margin), tm = std::min(0.9, st.tau_margin);
     const double a = c.lo.k[i], b = c.hi.k[i];
     s.k[i] = Interval(std::min({a * (1.0 - km), a * (1.0 + km), b * (1.0 - km), b * (1.0 + km)}),
                       std::max({a * (1.0 - km), a * (1.0 + km), b * (1.0 - km), b * (1.0 + km)}));
     s.tau[i] = Interval(c.lo.tau[i] * (1.0 - tm), c.hi.tau[i] * (1.0 + tm));
   }
-  s.latency = Interval(std::max(0.0, c.lo.latency_s - st.latency_margin * grow), c.hi.latency_s + st.latency_margin * grow);
-  s.heading = Interval(c.lo.heading_rad - st.heading_margin * grow, c.hi.heading_rad + st.heading_margin * grow);
+  s.latency = Interval(std::max(0.0, c.lo.latency_s - st.latency_margin), c.hi.latency_s + st.latency_margin);
+  s.heading = Interval(c.lo.heading_rad - st.heading_margin, c.hi.heading_rad + st.heading_margin);
   return s;
 }
 
@@ -103,18 +99,14 @@ struct LogData {
 // with the acting commands and the step coefficients precomputed.
 class AxisProblem {
  public:
-  AxisProblem(const std::vector<LogData>& data, const Structure& s, std::size_t axis, double r, double v_max,
-              double u_max)
+  /// acting[i]: the acting commands of log i under the structure's latency and heading.
+  AxisProblem(const std::vector<LogData>& data, const std::vector<std::vector<IntervalVector3>>& acting_of,
+              const Structure& s, std::size_t axis, double r, double v_max)
       : data_(&data), axis_(axis), r_(r), v_max_(v_max), k_(s.k[axis]), tau_(s.tau[axis]) {
-    LagVelocityModel l;
-    l.k = s.k;
-    l.tau = s.tau;
-    l.latency = s.latency;
-    l.heading = s.heading;
-    l.u_max = u_max;
-    for (const LogData& d : data) {
+    for (std::size_t li = 0; li < data.size(); ++li) {
+      const LogData& d = data[li];
       const FlightLog& log = *d.log;
-      const std::vector<IntervalVector3> acting = acting_commands(log, l);
+      const std::vector<IntervalVector3>& acting = acting_of[li];
       std::vector<Interval> ku(log.samples.size());
       std::vector<LagStepCoefficients> c(log.samples.size());
       std::vector<Interval> dt(log.samples.size());
@@ -129,15 +121,7 @@ class AxisProblem {
       // The velocity histories of the window starts (lag_initial_velocity's).
       std::vector<VelocityHistory> h;
       h.reserve(d.windows.size());
-      for (const Window& w : d.windows) {
-        VelocityHistory vh;
-        const std::size_t first = w.s >= VelocityHistory::kCapacity - 1 ? w.s - (VelocityHistory::kCapacity - 1) : 0;
-        for (std::size_t j = first; j <= w.s; ++j) {
-          const FlightSample& f = log.samples[j];
-          vh.push(f.t, {f.position.x, f.position.y, f.position.z}, acting[j]);
-        }
-        h.push_back(vh);
-      }
+      for (const Window& w : d.windows) h.push_back(lag_velocity_history(log, acting, w.s));
       history_.push_back(std::move(h));
     }
   }
@@ -146,8 +130,7 @@ class AxisProblem {
   // (the measured point inside the tube). `use(log, window)` selects windows,
   // `last(log, window)` the last compared sample.
   template <class Use, class Last>
-  bool passes(const Interval& d, Use&& use, Last&& last, double* width_sum = nullptr,
-              std::size_t* count = nullptr) const {
+  bool passes(const Interval& d, Use&& use, Last&& last) const {
     for (std::size_t li = 0; li < data_->size(); ++li) {
       const LogData& ld = (*data_)[li];
       const FlightLog& log = *ld.log;
@@ -166,10 +149,6 @@ class AxisProblem {
           lag_axis_advance(dt_[li][j], coeff_[li][j], ku_[li][j], tau_, d, p, v);
           const double m = log.samples[j + 1].position[static_cast<int>(axis_)];
           if (!(p.lb() <= m && m <= p.ub())) return false;
-          if (width_sum != nullptr) {
-            *width_sum += p.ub() - p.lb();
-            ++*count;
-          }
         }
       }
     }
@@ -353,7 +332,7 @@ DroneIdentification identify_drone(const std::vector<FlightLog>& logs, const Dro
   for (std::size_t b = 0; b <= B; ++b) centres.push_back(centre_without(b));
   const Structure all = around(centres[B], st);
   // The warm-up the monitor uses for the final model (warm_up_for), for every fold too.
-  const double warm_up = st.warm_up_s.value_or(all.latency.ub() + 0.25);
+  const double warm_up = st.warm_up_s.value_or(warm_up_for(make_model(all, {}, st)));
 
   // The monitor's windows after the warm-up, each in the block of its start.
   for (std::size_t li = 0; li < logs.size(); ++li) {
@@ -375,40 +354,28 @@ DroneIdentification identify_drone(const std::vector<FlightLog>& logs, const Dro
   auto block_end = [&](std::size_t li, const Window& w) {
     return std::min(w.last, data[li].block_start[w.block + 1] - 1);
   };
-  // Per axis: the margin scale of k and tau (candidates times the settings'
-  // margins) whose tightest [d] gives the narrowest mean tube on the axis over the
-  // selected windows. Returns the scale and [d]. One candidate, the settings'
-  // own margins (about the least-squares fit's resolution): choosing narrower
-  // ones by the training width fits the intervals to the training flight (with
-  // 1/4, 1/2, 1, 2 the search took 1/4 on every axis, and data1.txt missed more).
-  struct AxisFit {
-    double scale = 1.0;
-    Interval d;
+  // The three axes' problems of one structure, sharing each log's acting commands.
+  auto problems_for = [&](const Structure& s) {
+    LagVelocityModel l;
+    l.k = s.k;
+    l.tau = s.tau;
+    l.latency = s.latency;
+    l.heading = s.heading;
+    l.u_max = st.u_max;
+    std::vector<std::vector<IntervalVector3>> acting;
+    for (const FlightLog& log : logs) acting.push_back(acting_commands(log, l));
+    std::vector<AxisProblem> p;
+    for (std::size_t i = 0; i < 3; ++i) p.emplace_back(data, acting, s, i, st.sensor_box_m, st.v_max);
+    return p;
   };
-  static constexpr std::array<double, 1> kScales{1.0};
-  auto fit_axis = [&](const FitSpan& centre, std::size_t i, auto&& use, auto&& last) {
-    AxisFit best;
-    double best_width = std::numeric_limits<double>::infinity();
-    for (const double g : kScales) {
-      std::array<double, 3> ag{1, 1, 1};
-      ag[i] = g;
-      const AxisProblem p(data, around(centre, st, ag), i, st.sensor_box_m, st.v_max, st.u_max);
-      const std::optional<Interval> di = p.tightest(st.d_max, st.symmetric_disturbance, use, last);
-      if (!di) continue;
-      double sum = 0.0;
-      std::size_t n = 0;
-      p.passes(*di, use, last, &sum, &n);
-      const double width = n > 0 ? sum / static_cast<double>(n) : 0.0;
-      if (width < best_width) {
-        best_width = width;
-        best = {g, *di};
-      }
-    }
-    if (!std::isfinite(best_width)) {
+  // The tightest [d] of axis i over the selected windows.
+  auto tightest_d = [&](const AxisProblem& p, std::size_t i, auto&& use, auto&& last) {
+    const std::optional<Interval> di = p.tightest(st.d_max, st.symmetric_disturbance, use, last);
+    if (!di) {
       throw ValidationError(std::string("identify: no disturbance up to ") + std::to_string(st.d_max) +
                             " m/s^2 explains the " + "xyz"[i] + " axis with these k, tau, latency and heading");
     }
-    return best;
+    return *di;
   };
 
   // 3. The folds.
@@ -418,18 +385,16 @@ DroneIdentification identify_drone(const std::vector<FlightLog>& logs, const Dro
   for (std::size_t b = 0; b < B; ++b) {
     auto outside = [&](std::size_t, const Window& w) { return w.block != b; };
     auto in_block = [&](std::size_t, const Window& w) { return w.block == b; };
-    std::array<double, 3> ag{};
+    const Structure s = around(centres[b], st);
+    const std::vector<AxisProblem> p = problems_for(s);
     IntervalVector3 d{};
     DroneFold fold;
     fold.block = b;
     for (std::size_t i = 0; i < 3; ++i) {
-      const AxisFit f = fit_axis(centres[b], i, outside, block_end);
-      ag[i] = f.scale;
-      d[i] = f.d;
+      d[i] = tightest_d(p[i], i, outside, block_end);
       // What the block needs beyond the fold's [d]: its own tightest [d] with the
       // fold's structure, bound by bound (0 when inside).
-      const AxisProblem p(data, around(centres[b], st, ag), i, st.sensor_box_m, st.v_max, st.u_max);
-      const std::optional<Interval> db = p.tightest(st.d_max, st.symmetric_disturbance, in_block, block_end);
+      const std::optional<Interval> db = p[i].tightest(st.d_max, st.symmetric_disturbance, in_block, block_end);
       const Interval dbi = db ? *db : Interval(-st.d_max, st.d_max);
       fold.extra_lo[i] = std::max(0.0, d[i].lb() - dbi.lb());
       fold.extra_hi[i] = std::max(0.0, dbi.ub() - d[i].ub());
@@ -441,7 +406,7 @@ DroneIdentification identify_drone(const std::vector<FlightLog>& logs, const Dro
       first.push_back(ld.block_start[b]);
       last.push_back(ld.block_start[b + 1]);
     }
-    fold.held_out = open_loop_scores_in(logs, first, last, make_model(around(centres[b], st, ag), d, st),
+    fold.held_out = open_loop_scores_in(logs, first, last, make_model(s, d, st),
                                         st.horizon_s, st.stride, st.sensor_box_m, warm_up);
     cv.comparisons += fold.held_out.comparisons;
     cv.intersections += fold.held_out.intersections;
@@ -457,14 +422,12 @@ DroneIdentification identify_drone(const std::vector<FlightLog>& logs, const Dro
   out.cross_validated = cv;
 
   // 2. The final model on every block, every window whole, [d] widened by the margin.
-  std::array<double, 3> ag{};
+  const std::vector<AxisProblem> p_all = problems_for(all);
   IntervalVector3 d{}, widened{};
   for (std::size_t i = 0; i < 3; ++i) {
-    const AxisFit f = fit_axis(
-        centres[B], i, [](std::size_t, const Window&) { return true; },
+    d[i] = tightest_d(
+        p_all[i], i, [](std::size_t, const Window&) { return true; },
         [](std::size_t, const Window& w) { return w.last; });
-    ag[i] = f.scale;
-    d[i] = f.d;
     out.margin_lo[i] = st.margin_factor * extra_lo[i];
     out.margin_hi[i] = st.margin_factor * extra_hi[i];
     // Outward: a wider [d] keeps every inclusion (monotone).
@@ -478,9 +441,8 @@ DroneIdentification identify_drone(const std::vector<FlightLog>& logs, const Dro
     out.resolution_floor[i] = response > 0.0 ? st.sensor_box_m / response : 0.0;
     widened[i] |= Interval(-out.resolution_floor[i], out.resolution_floor[i]);
   }
-  out.margin_scales = ag;
-  out.model_unscaled = make_model(around(centres[B], st, ag), d, st);
-  out.model = make_model(around(centres[B], st, ag), widened, st);
+  out.model_unscaled = make_model(all, d, st);
+  out.model = make_model(all, widened, st);
 
   // The proof: the monitor's own open loop on every training log.
   std::vector<std::size_t> first(logs.size(), 0), last;

@@ -151,14 +151,8 @@ Tube open_loop_tube(const FlightLog& log, const ObstacleSets& obstacles,
     if (j < 0 || j >= static_cast<long long>(n)) return;
     const FlightSample& m = log.samples[static_cast<std::size_t>(j)];
     const PositionBox mb = box_around(m.position, st.sensor_box_m);
-    Comparison c;
-    c.sample = static_cast<std::size_t>(j);
-    c.t = m.t;
-    const bool falsified = tube.model_contradicted && model.observation == Observation::kNoisy;
-    c.meets = !falsified && boxes_meet(mb, box);
-    c.inside = !falsified && measurement_inside(model.observation, mb, m.position, box);
-    c.box_width_m = largest_side(box);
-    tube.comparisons.push_back(c);
+    tube.comparisons.push_back(compare_measurement(model.observation, tube.model_contradicted,
+                                                   static_cast<std::size_t>(j), m.t, mb, m.position, box));
   };
   if (st.variant.compare_start) compare(s, tube.start_box);
 

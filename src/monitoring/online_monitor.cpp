@@ -120,10 +120,7 @@ OnlineMonitor::OnlineMonitor(const Scene& scene, const UncertainModel& model, co
 
 IntervalVector3 OnlineMonitor::acting(double t0, double t1) const {
   if (!delayed_) return held_command_;
-  const LagVelocityModel& l = model_.lag();
-  const double a = (Interval(t0) - Interval(l.latency.ub())).lb();
-  const double b = (Interval(t1) - Interval(l.latency.lb())).ub();
-  return rotate_command(l.heading, sent_.acting(a, b, l.u_max));
+  return acting_command(sent_, model_.lag(), t0, t1);
 }
 
 void OnlineMonitor::record_sent(double t, const IntervalVector3& u) {

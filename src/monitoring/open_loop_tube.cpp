@@ -210,6 +210,12 @@ IntervalVector3 rotate_command(const Interval& heading, const IntervalVector3& u
   return {c * u[0] - sn * u[1], sn * u[0] + c * u[1], u[2]};
 }
 
+IntervalVector3 acting_command(const DelayLine& line, const LagVelocityModel& model, double t0, double t1) noexcept {
+  const double a = (Interval(t0) - Interval(model.latency.ub())).lb();
+  const double b = (Interval(t1) - Interval(model.latency.lb())).ub();
+  return rotate_command(model.heading, line.acting(a, b, model.u_max));
+}
+
 std::vector<IntervalVector3> acting_commands(const FlightLog& log, const LagVelocityModel& model) {
   const std::size_t n = log.samples.size();
   std::vector<IntervalVector3> out(n);
@@ -254,19 +260,24 @@ namespace {
 // lag_initial_velocity's body: the history of samples s-64 .. s, each with the
 // command command_of(j) acting from its time to the next sample's.
 template <class CommandOf>
-IntervalVector3 initial_velocity(const FlightLog& log, std::size_t s, double sensor_box_m,
-                                 const LagVelocityModel& model, bool* contradicted, CommandOf&& command_of) {
-  if (s >= log.samples.size()) {
-    return {Interval(-model.v_max[0], model.v_max[0]), Interval(-model.v_max[1], model.v_max[1]),
-            Interval(-model.v_max[2], model.v_max[2])};
-  }
+VelocityHistory history_at(const FlightLog& log, std::size_t s, CommandOf&& command_of) {
   VelocityHistory h;
   const std::size_t first = s >= VelocityHistory::kCapacity - 1 ? s - (VelocityHistory::kCapacity - 1) : 0;
   for (std::size_t j = first; j <= s; ++j) {
     const FlightSample& f = log.samples[j];
     h.push(f.t, {f.position.x, f.position.y, f.position.z}, command_of(j));
   }
-  return lag_velocity_enclosure(h, sensor_box_m, model, 4, contradicted);
+  return h;
+}
+
+template <class CommandOf>
+IntervalVector3 initial_velocity(const FlightLog& log, std::size_t s, double sensor_box_m,
+                                 const LagVelocityModel& model, bool* contradicted, CommandOf&& command_of) {
+  if (s >= log.samples.size()) {
+    return {Interval(-model.v_max[0], model.v_max[0]), Interval(-model.v_max[1], model.v_max[1]),
+            Interval(-model.v_max[2], model.v_max[2])};
+  }
+  return lag_velocity_enclosure(history_at(log, s, command_of), sensor_box_m, model, 4, contradicted);
 }
 
 }  // namespace
@@ -275,6 +286,10 @@ IntervalVector3 lag_initial_velocity(const FlightLog& log, const std::vector<Int
                                      std::size_t s, double sensor_box_m, const LagVelocityModel& model,
                                      bool* contradicted) {
   return initial_velocity(log, s, sensor_box_m, model, contradicted, [&](std::size_t j) { return acting[j]; });
+}
+
+VelocityHistory lag_velocity_history(const FlightLog& log, const std::vector<IntervalVector3>& acting, std::size_t s) {
+  return history_at(log, s, [&](std::size_t j) { return acting[j]; });
 }
 
 IntervalVector3 lag_initial_velocity(const FlightLog& log, std::size_t s, double sensor_box_m,

@@ -86,22 +86,13 @@ void ZonotopeClosedLoop::add_command_generator(Zono& z, std::size_t slot, std::s
   z.gu[((z.size() - 1) * kRing + slot) * 3 + axis] = coef;
 }
 
-std::array<double, 3> ZonotopeClosedLoop::radius_w(const Zono& z) {
+// Per axis, the sum of |coefficients| of one coordinate block (w or v), rounded up.
+std::array<double, 3> ZonotopeClosedLoop::radius(const std::array<std::vector<double>, 3>& coefficients) {
   std::array<double, 3> r{};
   for (std::size_t i = 0; i < 3; ++i) {
     double s = 0.0;
-    for (double c : z.gw[i]) s += std::fabs(c);
-    r[i] = up(s, z.size());
-  }
-  return r;
-}
-
-std::array<double, 3> ZonotopeClosedLoop::radius_v(const Zono& z) {
-  std::array<double, 3> r{};
-  for (std::size_t i = 0; i < 3; ++i) {
-    double s = 0.0;
-    for (double c : z.gv[i]) s += std::fabs(c);
-    r[i] = up(s, z.size());
+    for (double c : coefficients[i]) s += std::fabs(c);
+    r[i] = up(s, coefficients[i].size());
   }
   return r;
 }

@@ -105,8 +105,6 @@ struct DroneIdentification {
   std::array<double, 3> margin_lo{}, margin_hi{};
   /// Per axis, the resolution floor d_r of [d] (m/s^2).
   std::array<double, 3> resolution_floor{};
-  /// Per axis, the chosen scale of the settings' k and tau margins (step 2).
-  std::array<double, 3> margin_scales{1, 1, 1};
   std::vector<DroneFold> folds;
   PooledScores training;                ///< the final model's scores on the training logs (c_sub = 1, proved)
   PooledScores cross_validated;         ///< the folds' held-out scores pooled (unscaled fold models)

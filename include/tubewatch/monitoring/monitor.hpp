@@ -176,6 +176,26 @@ struct Tube {
   bool model_contradicted = false;
 };
 
+/// Whether a measurement counts as inside a tube box (Comparison::inside) under the
+/// model's observation (uncertain_model.hpp): kPaper, the measurement box inside the
+/// tube box; kNoisy, the measured point inside the tube box (equivalently its box
+/// inside the tube box grown by the sensor box: the predicted measurement). Exact.
+inline bool measurement_inside(Observation o, const PositionBox& measurement_box, Vec3 measured,
+                               const PositionBox& tube_box) noexcept {
+  return o == Observation::kNoisy ? box_contains(tube_box, measured) : box_inside(measurement_box, tube_box);
+}
+
+/// The comparison of measurement `sample` (time t, point p, box mb = p +- r) with a
+/// tube box: meets and inside as the model's observation says (measurement_inside);
+/// with the kNoisy observation, a tube whose start contradicts the model
+/// (Tube::model_contradicted) has neither. Exact.
+inline Comparison compare_measurement(Observation o, bool contradicted, std::size_t sample, double t,
+                                      const PositionBox& mb, Vec3 p, const PositionBox& box) noexcept {
+  const bool falsified = contradicted && o == Observation::kNoisy;
+  return {sample, t, !falsified && boxes_meet(mb, box), !falsified && measurement_inside(o, mb, p, box),
+          largest_side(box)};
+}
+
 }  // inline namespace monitor_tubes
 
 struct Scores {
@@ -190,15 +210,6 @@ struct Scores {
 /// commands acting in its first tubes are then the log's, and the velocity
 /// contractor has 0.25 s of measurements (about 24 samples at 95 Hz).
 double warm_up_for(const UncertainModel& model) noexcept;
-
-/// Whether a measurement counts as inside a tube box (Comparison::inside) under the
-/// model's observation (uncertain_model.hpp): kPaper, the measurement box inside the
-/// tube box; kNoisy, the measured point inside the tube box (equivalently its box
-/// inside the tube box grown by the sensor box: the predicted measurement). Exact.
-inline bool measurement_inside(Observation o, const PositionBox& measurement_box, Vec3 measured,
-                               const PositionBox& tube_box) noexcept {
-  return o == Observation::kNoisy ? box_contains(tube_box, measured) : box_inside(measurement_box, tube_box);
-}
 
 /// c_cap, c_sub and sharpness of a set of comparisons (exact counts; the
 /// fractions are plain double quotients, not guaranteed quantities).

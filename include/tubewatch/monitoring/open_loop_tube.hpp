@@ -40,6 +40,7 @@
 #include <vector>
 
 #include "tubewatch/io/flight_log.hpp"
+#include "tubewatch/monitoring/delay_line.hpp"
 #include "tubewatch/monitoring/position_box.hpp"
 #include "tubewatch/monitoring/uncertain_model.hpp"
 
@@ -85,6 +86,12 @@ IntervalVector3 rotate_command(const Interval& heading, const IntervalVector3& u
 /// (lag_axis_advance: the weights of the convolution are positive). Without
 /// latency or heading (model.delayed() false) the logged command itself, exactly.
 std::vector<IntervalVector3> acting_commands(const FlightLog& log, const LagVelocityModel& model);
+
+/// The command acting over [t0, t1] from the commands sent in `line` (DelayLine):
+/// every command in force at some time of [t0 - L_hi, t1 - L_lo] (ends rounded
+/// outward), turned by R([psi]) (rotate_command). An enclosure for every L in [L]
+/// and psi in [psi]; before the line's oldest command, any |u_i| <= u_max.
+IntervalVector3 acting_command(const DelayLine& line, const LagVelocityModel& model, double t0, double t1) noexcept;
 
 /// The set of positions (and, for the lag model, velocities) of a tube at the
 /// current time, advanced one held command at a time.
@@ -198,6 +205,10 @@ Interval lag_axis_velocity_enclosure(const VelocityHistory& history, std::size_t
 /// a priori box).
 IntervalVector3 lag_initial_velocity(const FlightLog& log, std::size_t s, double sensor_box_m,
                                      const LagVelocityModel& model, bool* contradicted = nullptr);
+/// The history lag_initial_velocity encloses from: samples s-64 .. s of the log (s
+/// within it), each with its acting command (acting_commands) from its time to the
+/// next sample's.
+VelocityHistory lag_velocity_history(const FlightLog& log, const std::vector<IntervalVector3>& acting, std::size_t s);
 /// The same with the acting commands of the log given (acting_commands(log, model)):
 /// each history entry carries the command acting from its time to the next sample's.
 IntervalVector3 lag_initial_velocity(const FlightLog& log, const std::vector<IntervalVector3>& acting,

@@ -157,8 +157,9 @@ class ZonotopeClosedLoop {
   void add_command_generator(Zono& z, std::size_t slot, std::size_t axis, double coef, std::uint64_t id = kFresh);
   static constexpr std::uint64_t kFresh = ~std::uint64_t{0};
   std::uint64_t tick_id(std::size_t code) const noexcept { return (ticks_ << 4) | code; }
-  static std::array<double, 3> radius_w(const Zono& z);
-  static std::array<double, 3> radius_v(const Zono& z);
+  static std::array<double, 3> radius(const std::array<std::vector<double>, 3>& coefficients);
+  static std::array<double, 3> radius_w(const Zono& z) { return radius(z.gw); }
+  static std::array<double, 3> radius_v(const Zono& z) { return radius(z.gv); }
   void switch_and_merge();
   void join(Zono& into, const Zono& from);
   // Reduction: the same symbols in every branch (chosen in the largest), boxed
