@@ -47,6 +47,7 @@ struct MonitorOptions {
   double skip = 0.0;
   std::optional<double> warm_up;
   std::string integrator = "exact";
+  std::string closed_loop_set = "box";
   std::vector<std::string> given;  ///< the options given on the command line (for --online's checks)
 
   bool was_given(const std::string& name) const { return std::find(given.begin(), given.end(), name) != given.end(); }
@@ -62,6 +63,12 @@ constexpr std::pair<const char*, const char*> kNotOnline[] = {
     {"--restart-rate", "a replay hypothesis of the open-loop log monitor, docs/paper-table.md"},
     {"--compare-start", "a replay hypothesis of the open-loop log monitor, docs/paper-table.md"},
 };
+
+bool closed_loop_set_is_zonotope(const std::string& name) {
+  if (name == "box") return false;
+  if (name == "zonotope") return true;
+  throw SettingError("--closed-loop-set: '" + name + "' is not box or zonotope");
+}
 
 std::vector<double> parse_horizons(const std::string& text) {
   std::vector<double> hs;
@@ -281,6 +288,7 @@ void run_monitor(const MonitorOptions& o) {
   st.closed_loop.saturation = o.saturation;
   st.closed_loop.control_rate_hz = o.control_rate;
   st.closed_loop.reach_margin = o.reach_margin;
+  st.closed_loop.zonotope = closed_loop_set_is_zonotope(o.closed_loop_set);
   if (!o.path.empty()) st.closed_loop.path = read_path_csv(o.path);
   st.integrator = o.integrator;
   st.keep_steps = !o.report.empty();  // the figures need every step's boxes
@@ -389,6 +397,10 @@ const Registration register_monitor{{40, "monitor", "Monitor a flight log with g
                           sub.add_option("--integrator", o->integrator,
                                          "Open-loop propagation: exact (closed forms) or a validated method: "
                                          "heun, euler, rk4, taylor")
+                              ->capture_default_str();
+                          sub.add_option("--closed-loop-set", o->closed_loop_set,
+                                         "Closed loop: the set propagated, box or zonotope (the drone model's "
+                                         "zonotope, zonotope_closed_loop.hpp)")
                               ->capture_default_str();
                           sub.callback([o, &sub] {
                             o->given.clear();

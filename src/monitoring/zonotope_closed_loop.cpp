@@ -20,6 +20,9 @@ namespace {
 // involved, with slack: 2^-53 per operation, a few operations per coefficient.
 constexpr double kErr = 8.0 * 0x1p-53;
 constexpr double kTiny = 1e-300;  // per term: underflow
+// A join's half difference of one shared generator below this (the sum of its
+// |coefficients|, metres and m/s) is boxed with the roundings, not kept whole.
+constexpr double kJoinBoxBelow = 1e-5;
 
 // An upper bound of a sum of n non-negative doubles summed in round-to-nearest
 // (each partial sum's error is at most 2^-53 of it: (1 + 2^-53)^n < 1 + 1e-12 for
@@ -54,6 +57,15 @@ ZonotopeClosedLoop::ZonotopeClosedLoop(const UncertainModel& model, const Closed
     k0_[i] = 0.5 * (l.k[i].lb() + l.k[i].ub());
     tau0_[i] = 0.5 * (l.tau[i].lb() + l.tau[i].ub());
     centre_radius(l.beta_v[i], &dmid_[i], &drad_[i]);
+  }
+  for (std::size_t i = 0; i < 3; ++i) {
+    double c = 0.0;
+    centre_radius(l.k[i], &c, &dk_[i]);
+    centre_radius(l.tau[i], &c, &dtau_[i]);
+  }
+  {
+    double c = 0.0;
+    centre_radius(l.heading, &c, &dpsi_);
   }
   psi0_ = 0.5 * (l.heading.lb() + l.heading.ub());
   // The nominal matrix is [[c0, -s0], [s0, c0]] with these doubles: whatever their
@@ -104,6 +116,10 @@ void ZonotopeClosedLoop::reset(const PositionBox& w0, const IntervalVector3& v0,
   Branch& b = branches_.back();
   set_tracker(b, tracker);
   Zono& z = b.z;
+  // The constant parameters' symbols first (indices 0 .. kParams - 1 in every
+  // branch: reduce() never takes them and keeps the others' order; join() keeps
+  // `into`'s indices), their coefficients zero until a tick adds their effect.
+  for (std::size_t j = 0; j < kParams; ++j) add_generator(z, {0, 0, 0}, {0, 0, 0}, kParamId + j);
   for (std::size_t i = 0; i < 3; ++i) {
     double c = 0.0, r = 0.0;
     centre_radius(w0[i], &c, &r);
@@ -147,19 +163,70 @@ void ZonotopeClosedLoop::join(Zono& into, const Zono& from) {
     *box += 0.5 * std::fabs(a - b) * (1.0 + kErr) + kErr * (std::fabs(a) + std::fabs(b)) + kTiny;
     a = m;
   };
-  for (std::size_t g = 0; g < into.size(); ++g) {
+  // A shared symbol s_g with coefficients A1_g, A2_g: its mean (A1_g + A2_g)/2 and
+  // the half difference D_g = (A1_g - A2_g)/2 on a fresh symbol sigma_g = mu s_g
+  // (whole, over every coordinate: the ring's entries keep their relation to w, so
+  // consecutive commands still differ by little). Where D_g is negligible it goes
+  // into the box with the roundings instead of adding a generator.
+  const std::size_t shared_end = into.size();
+  std::vector<std::size_t> diff_of;  // into's generator g whose D_g is a new generator
+  std::vector<std::array<double, 3>> dgw, dgv;
+  std::vector<double> dgu;
+  for (std::size_t g = 0; g < shared_end; ++g) {
     const auto it = std::lower_bound(ids.begin(), ids.end(), std::make_pair(into.id[g], std::size_t{0}));
     if (it == ids.end() || it->first != into.id[g]) continue;  // private to `into`: kept
     const std::size_t h = it->second;
     used[h] = 1;
+    double norm = 0.0;
     for (std::size_t i = 0; i < 3; ++i) {
-      half(into.gw[i][g], from.gw[i][h], &bw[i]);
-      half(into.gv[i][g], from.gv[i][h], &bv[i]);
+      norm += std::fabs(into.gw[i][g] - from.gw[i][h]) + std::fabs(into.gv[i][g] - from.gv[i][h]);
     }
     for (std::size_t e = e_first_; e < e_next_; ++e) {
       const std::size_t slot = e % kRing;
-      for (std::size_t i = 0; i < 3; ++i) half(into.gu[(g * kRing + slot) * 3 + i], from.gu[(h * kRing + slot) * 3 + i], &bu[slot * 3 + i]);
+      for (std::size_t i = 0; i < 3; ++i) {
+        norm += std::fabs(into.gu[(g * kRing + slot) * 3 + i] - from.gu[(h * kRing + slot) * 3 + i]);
+      }
     }
+    if (norm <= kJoinBoxBelow) {
+      for (std::size_t i = 0; i < 3; ++i) {
+        half(into.gw[i][g], from.gw[i][h], &bw[i]);
+        half(into.gv[i][g], from.gv[i][h], &bv[i]);
+      }
+      for (std::size_t e = e_first_; e < e_next_; ++e) {
+        const std::size_t slot = e % kRing;
+        for (std::size_t i = 0; i < 3; ++i) half(into.gu[(g * kRing + slot) * 3 + i], from.gu[(h * kRing + slot) * 3 + i], &bu[slot * 3 + i]);
+      }
+      continue;
+    }
+    // mean and half difference, each rounding's error (at most kErr of the operands) boxed
+    auto split = [](double& a, double b, double* d, double* box) {
+      const double m = 0.5 * (a + b);
+      *d = 0.5 * (a - b);
+      *box += kErr * (std::fabs(a) + std::fabs(b)) + kTiny;
+      a = m;
+    };
+    diff_of.push_back(g);
+    dgw.emplace_back();
+    dgv.emplace_back();
+    dgu.resize(dgu.size() + kRing * 3, 0.0);
+    double* du_g = dgu.data() + (diff_of.size() - 1) * kRing * 3;
+    for (std::size_t i = 0; i < 3; ++i) {
+      split(into.gw[i][g], from.gw[i][h], &dgw.back()[i], &bw[i]);
+      split(into.gv[i][g], from.gv[i][h], &dgv.back()[i], &bv[i]);
+    }
+    for (std::size_t e = e_first_; e < e_next_; ++e) {
+      const std::size_t slot = e % kRing;
+      for (std::size_t i = 0; i < 3; ++i) {
+        split(into.gu[(g * kRing + slot) * 3 + i], from.gu[(h * kRing + slot) * 3 + i], &du_g[slot * 3 + i],
+              &bu[slot * 3 + i]);
+      }
+    }
+  }
+  for (std::size_t k = 0; k < diff_of.size(); ++k) {
+    add_generator(into, dgw[k], dgv[k]);
+    const std::size_t g = into.size() - 1;
+    std::copy_n(dgu.begin() + static_cast<std::ptrdiff_t>(k * kRing * 3), kRing * 3,
+                into.gu.begin() + static_cast<std::ptrdiff_t>(g * kRing * 3));
   }
   // The centres: their half difference is one generator (direction and size
   // together: the two branches are one switch apart, a correlated difference).
@@ -251,21 +318,31 @@ void ZonotopeClosedLoop::switch_and_merge() {
 }
 
 void ZonotopeClosedLoop::reduce_all() {
+  // Each pass halves the largest branch (its generators' symbols reduced in every
+  // branch alike); repeated until none is over the limit, since the joins' half
+  // differences are private to one branch and only that branch's pass takes them.
+  while (reduce_largest()) {
+  }
+}
+
+bool ZonotopeClosedLoop::reduce_largest() {
   std::size_t largest = 0;
   for (std::size_t k = 0; k < branches_.size(); ++k) {
     if (branches_[k].z.size() > branches_[largest].z.size()) largest = k;
   }
   const Zono& ref = branches_[largest].z;
   const std::size_t G = ref.size();
-  if (G <= max_generators_) return;
+  if (G <= max_generators_) return false;
   // The symbols to reduce: the smaller half in the largest branch, the same ids in
   // every branch (a join then sees the boxes, and what is left, as shared).
   std::vector<double> norm(G, 0.0);
   for (std::size_t g = 0; g < G; ++g) {
     double s = 0.0;
     for (std::size_t i = 0; i < 3; ++i) s += std::fabs(ref.gw[i][g]) + std::fabs(ref.gv[i][g]);
-    for (std::size_t k = 0; k < kRing * 3; ++k) s += std::fabs(ref.gu[g * kRing * 3 + k]);
-    norm[g] = s;
+    for (std::size_t e = e_first_; e < e_next_; ++e) {
+      for (std::size_t i = 0; i < 3; ++i) s += std::fabs(ref.gu[(g * kRing + e % kRing) * 3 + i]);
+    }
+    norm[g] = ref.id[g] - kParamId < kParams ? std::numeric_limits<double>::infinity() : s;
   }
   std::vector<std::size_t> order(G);
   std::iota(order.begin(), order.end(), 0);
@@ -278,6 +355,7 @@ void ZonotopeClosedLoop::reduce_all() {
   const std::uint64_t base = next_id_;
   next_id_ += 6 + kRing * 3;
   for (Branch& b : branches_) reduce(b.z, ids, base);
+  return true;
 }
 
 void ZonotopeClosedLoop::reduce(Zono& z, const std::vector<std::uint64_t>& ids, std::uint64_t base) {
@@ -300,7 +378,12 @@ void ZonotopeClosedLoop::reduce(Zono& z, const std::vector<std::uint64_t>& ids, 
       bw[i] += std::fabs(z.gw[i][g]);
       bv[i] += std::fabs(z.gv[i][g]);
     }
-    for (std::size_t k = 0; k < kRing * 3; ++k) bu[k] += std::fabs(z.gu[g * kRing * 3 + k]);
+    for (std::size_t e = e_first_; e < e_next_; ++e) {
+      for (std::size_t i = 0; i < 3; ++i) {
+        const std::size_t k = (e % kRing) * 3 + i;
+        bu[k] += std::fabs(z.gu[g * kRing * 3 + k]);
+      }
+    }
   }
   std::size_t out = 0;
   for (std::size_t g = 0; g < G; ++g) {
@@ -373,10 +456,12 @@ PositionBox ZonotopeClosedLoop::advance(const Interval& dt, bool allow_switch) {
         const Interval x = around(xc, rx);
         double centre = xc, rad = rounding, lambda = 1.0;
         if (b.tracker.finished) {
-          // After the goal: any command within +-s, written as the law's generator
-          // part plus a term that holds [-s, s] for every value of the symbols.
+          // After the goal: any command within +-s, one fresh term and nothing of
+          // the law (a command written as -kp w + sigma with |sigma| <= s + kp |w|
+          // has a range that grows with the set, which then grows exponentially).
+          for (std::size_t g = 0; g < G0; ++g) z.gu[(g * kRing + slot) * 3 + i] = 0.0;
           centre = 0.0;
-          rad = (Interval(s) + Interval(kp) * Interval(rw[i])).ub() + rounding;
+          rad = s;
         } else if (!(x.lb() >= -s && x.ub() <= s)) {
           // Saturation: clamp(x) = lambda x + rho(x) over x in [a, b], lambda the
           // chord's slope (a double; any value is sound), rho piecewise linear, so
@@ -413,6 +498,10 @@ PositionBox ZonotopeClosedLoop::advance(const Interval& dt, bool allow_switch) {
   // 2. The commands in force over [t - L_hi, t + dt - L_lo] (the same slots for every branch).
   const double a = (Interval(now_lo_) - Interval(l.latency.ub())).lb();
   const double bnd = ((Interval(now_hi_) + Interval(dt.ub())) - Interval(l.latency.lb())).ub();
+  // Entries whose successor was certainly sent before the window's start are never
+  // in force again (the window's start only moves forward): dropped, so that the
+  // loops over the ring (joins, reductions) see only the live ones.
+  while (e_first_ + 1 < e_next_ && t_hi_[(e_first_ + 1) % kRing] <= a) ++e_first_;
   std::vector<std::size_t> window;
   for (std::size_t e = e_first_; e < e_next_; ++e) {
     const std::size_t slot = e % kRing;
@@ -534,6 +623,26 @@ PositionBox ZonotopeClosedLoop::tick(Branch& b, const Interval& dt, const std::v
     }
   }
 
+  // Each kernel's acting command is a mean of the window's commands (positive
+  // weights, unit mass), so it is in the hull A of their ranges as well: where that
+  // hull is narrower than the decomposition's whole range (after the goal, where
+  // each command carries a fresh +-s term, or when the window's commands differ by
+  // more than the set's width), the kernel's command is taken as mid(A) +- rad(A),
+  // uncorrelated but tighter.
+  for (std::size_t i = 0; i < 3; ++i) {
+    double ac = 0.0, ar = 0.0;
+    centre_radius(A[i], &ac, &ar);
+    auto use_hull_if_tighter = [&](std::vector<double>& ag, double* centre, double* bounded) {
+      double sg = 0.0;
+      for (std::size_t g = 0; g < G; ++g) sg += std::fabs(ag[g]);
+      if (!((Interval(up(sg, G)) + Interval(*bounded)).ub() > ar)) return;
+      std::fill(ag.begin(), ag.end(), 0.0);
+      *centre = ac;
+      *bounded = ar;
+    };
+    use_hull_if_tighter(agv[i], &acv[i], &dv[i]);
+    use_hull_if_tighter(agw[i], &acw[i], &dw[i]);
+  }
   const Interval c0(c0_), s0(s0_);
   const Interval cp = cos(l.heading), sp = sin(l.heading);
   // The velocity over the tick and eta, by interval arithmetic over the parameter box.
@@ -552,30 +661,102 @@ PositionBox ZonotopeClosedLoop::tick(Branch& b, const Interval& dt, const std::v
   const std::array<double, 3> Rdw{(Interval(std::fabs(c0_)) * Interval(dw[0]) + Interval(std::fabs(s0_)) * Interval(dw[1])).ub(),
                                   (Interval(std::fabs(s0_)) * Interval(dw[0]) + Interval(std::fabs(c0_)) * Interval(dw[1])).ub(),
                                   dw[2]};
+  // The spread of each kernel's acting command around acv / acw: its generators
+  // and its bounded part.
+  std::array<double, 3> spread_v{}, spread_w{};
+  for (std::size_t j = 0; j < 3; ++j) {
+    double sv = 0.0, sw = 0.0;
+    for (std::size_t g = 0; g < G; ++g) {
+      sv += std::fabs(agv[j][g]);
+      sw += std::fabs(agw[j][g]);
+    }
+    spread_v[j] = (Interval(up(sv, G)) + Interval(dv[j])).ub();
+    spread_w[j] = (Interval(up(sw, G)) + Interval(dw[j])).ub();
+  }
+  const Interval Psi = around(psi0_, dpsi_);
+  const Interval cP = cos(Psi), sP = sin(Psi);
+  const Interval cE = cos(Interval(psi0_)), sE = sin(Interval(psi0_));
+  // tau0_i eta_i averaged with a kernel whose acting command is ac + (spread) and
+  // whose velocity is in V: its part linear in the parameters' symbols (coef,
+  // evaluated at a = ac, v = mid V) and a bound of the rest (returned). With
+  // h(p) = (k_i / tau_i) (R(psi) ac)_i - v_c / tau_i and p = p0 + D eta (D the
+  // radii), the mean value theorem gives tau0_i (h(p) - h(p0)) = sum_j tau0_i
+  // dh/dp_j(xi) D_j eta_j for some xi in the parameter box P, so with any
+  // double coefficients c_j the rest is at most sum_j |tau0_i J_j(P) D_j - c_j|
+  // (J_j(P) an interval enclosure of the partial derivative over P). The other
+  // parts are bounded whole: h(p0) against the nominal matrix R0 of doubles,
+  // the parameters' whole effect (an interval over P) on the command's spread,
+  // and (1/tau - 1/tau0) on the velocity's distance to its centre.
+  auto param_effect = [&](std::size_t i, const std::array<double, 3>& ac, const std::array<double, 3>& spread,
+                          const Interval& V, std::array<double, kParams>* coef) -> double {
+    coef->fill(0.0);
+    const Interval K = around(k0_[i], dk_[i]), T = around(tau0_[i], dtau_[i]);
+    const Interval t0(tau0_[i]), k0(k0_[i]);
+    const Interval a0(ac[0]), a1(ac[1]), a2(ac[2]);
+    Interval rP, rdP(0.0), rE, rR0;  // r_i(psi) = (R(psi) ac)_i over Psi, its derivative, at psi0, with R0
+    Interval m0(0.0), m1(0.0), m2(0.0);  // the row of (k/tau) R(psi) - (k0/tau0) R0 over P
+    const Interval KT = K / T, K0T = k0 / t0;
+    double r0 = 0.0, rd0 = 0.0;
+    if (i == 0) {
+      rP = cP * a0 - sP * a1;
+      rdP = -(sP * a0) - cP * a1;
+      rE = cE * a0 - sE * a1;
+      rR0 = Interval(c0_) * a0 - Interval(s0_) * a1;
+      r0 = c0_ * ac[0] - s0_ * ac[1];
+      rd0 = -s0_ * ac[0] - c0_ * ac[1];
+      m0 = KT * cP - K0T * Interval(c0_);
+      m1 = K0T * Interval(s0_) - KT * sP;
+    } else if (i == 1) {
+      rP = sP * a0 + cP * a1;
+      rdP = cP * a0 - sP * a1;
+      rE = sE * a0 + cE * a1;
+      rR0 = Interval(s0_) * a0 + Interval(c0_) * a1;
+      r0 = s0_ * ac[0] + c0_ * ac[1];
+      rd0 = c0_ * ac[0] - s0_ * ac[1];
+      m0 = KT * sP - K0T * Interval(s0_);
+      m1 = KT * cP - K0T * Interval(c0_);
+    } else {
+      rP = rE = rR0 = a2;
+      r0 = ac[2];
+      m2 = KT - K0T;
+    }
+    double vc = 0.0, vr = 0.0;
+    centre_radius(V, &vc, &vr);
+    const double ck = dk_[i] * r0;
+    const double ctau = dtau_[i] * (vc - k0_[i] * r0) / tau0_[i];
+    const double cpsi = dpsi_ * k0_[i] * rd0;
+    const Interval Ak = t0 * Interval(dk_[i]) * rP / T;
+    const Interval Atau = t0 * Interval(dtau_[i]) * (Interval(vc) - K * rP) / sqr(T);
+    const Interval Apsi = t0 * Interval(dpsi_) * KT * rdP;
+    Interval rest = Interval((Ak - Interval(ck)).mag()) + Interval((Atau - Interval(ctau)).mag());
+    if (i < 2) rest += Interval((Apsi - Interval(cpsi)).mag());
+    rest += Interval((k0 * (rE - rR0)).mag());
+    rest += t0 * (Interval(m0.mag()) * Interval(spread[0]) + Interval(m1.mag()) * Interval(spread[1]) +
+                  Interval(m2.mag()) * Interval(spread[2]));
+    rest += Interval((t0 * (Interval(1.0) / T - Interval(1.0) / t0)).mag()) * Interval(vr);
+    (*coef)[i] = ck;
+    (*coef)[3 + i] = ctau;
+    if (i < 2) (*coef)[6] = cpsi;
+    return rest.ub();
+  };
+  std::array<std::array<double, kParams>, 3> first_v{}, first_w{};
   PositionBox over{};
   std::array<double, 3> beta_v{}, beta_w{}, cerr_v{}, cerr_w{};
   for (std::size_t i = 0; i < 3; ++i) {
     const Interval vdot = (Vinf[i] - Vj[i]) / l.tau[i];
     const Interval Vt = Vj[i] | (Vj[i] + Interval(0.0, dt_pos.ub()) * vdot);
-    const Interval kt = l.k[i] / l.tau[i], k0t = Interval(k0_[i]) / Interval(tau0_[i]);
-    Interval e_i(0.0);
-    if (i == 0) {
-      e_i = (kt * cp - k0t * c0) * A[0] - (kt * sp - k0t * s0) * A[1];
-    } else if (i == 1) {
-      e_i = (kt * sp - k0t * s0) * A[0] + (kt * cp - k0t * c0) * A[1];
-    } else {
-      e_i = (kt - k0t) * A[2];
-    }
-    const Interval eta = e_i - (Interval(1.0) / l.tau[i] - Interval(1.0) / Interval(tau0_[i])) * Vt;
     // Over the tick: w + [0, dt] hull(v range, v_inf range).
     over[i] = around(z.w[i], rw[i]) + Interval(0.0, dt_pos.ub()) * (Vt | Vinf[i]);
-    // tau0 (d + eta): its centre into the forcing; its radius and k0 |R0| times the
-    // commands' bounded parts as generators, through each kernel.
-    const Interval B = Interval(tau0_[i]) * (l.beta_v[i] + eta);
+    // tau0 d: its centre into the forcing; its radius, k0 |R0| times the commands'
+    // bounded parts and the rest of tau0 eta (param_effect) as generators, through
+    // each kernel; eta's first-order part on the parameters' symbols.
+    const Interval B = Interval(tau0_[i]) * l.beta_v[i];
     double bc = 0.0, br = 0.0;
     centre_radius(B, &bc, &br);
-    beta_v[i] = (Interval(br) + Interval(k0_[i]) * Interval(Rdv[i])).ub();
-    beta_w[i] = (Interval(br) + Interval(k0_[i]) * Interval(Rdw[i])).ub();
+    const double rest_v = param_effect(i, acv, spread_v, Vt, &first_v[i]);
+    const double rest_w = param_effect(i, acw, spread_w, Vt, &first_w[i]);
+    beta_v[i] = (Interval(br) + Interval(k0_[i]) * Interval(Rdv[i]) + Interval(rest_v)).ub();
+    beta_w[i] = (Interval(br) + Interval(k0_[i]) * Interval(Rdw[i]) + Interval(rest_w)).ub();
     const double rotv = i == 0 ? c0_ * acv[0] - s0_ * acv[1] : (i == 1 ? s0_ * acv[0] + c0_ * acv[1] : acv[2]);
     const double rotw = i == 0 ? c0_ * acw[0] - s0_ * acw[1] : (i == 1 ? s0_ * acw[0] + c0_ * acw[1] : acw[2]);
     const double Fv = k0_[i] * rotv + bc, Fw = k0_[i] * rotw + bc;
@@ -616,6 +797,20 @@ PositionBox ZonotopeClosedLoop::tick(Branch& b, const Interval& dt, const std::v
                   (GG[i] - g0[i]).mag() * std::fabs(v) + (REST[i] - rest0[i]).mag() * std::fabs(Fw);
       z.gv[i][g] = v1;
       z.gw[i][g] = w1;
+    }
+  }
+  // The parameters' symbols (generators 0 .. kParams - 1): eta's first-order part
+  // through the two kernels, with its rounding and the kernels' enclosure errors.
+  for (std::size_t i = 0; i < 3; ++i) {
+    for (std::size_t j = 0; j < kParams; ++j) {
+      const double cv = first_v[i][j], cw = first_w[i][j];
+      if (cv == 0.0 && cw == 0.0) continue;
+      const double dv1 = (1.0 - e0[i]) * cv, dw1 = rest0[i] * cw;
+      z.gv[i][j] += dv1;
+      z.gw[i][j] += dw1;
+      err_v[i] += kErr * (std::fabs(dv1) + std::fabs(cv) + std::fabs(z.gv[i][j])) + (E[i] - e0[i]).mag() * std::fabs(cv);
+      err_w[i] += kErr * (std::fabs(dw1) + std::fabs(cw) + std::fabs(z.gw[i][j])) +
+                  (REST[i] - rest0[i]).mag() * std::fabs(cw);
     }
   }
   // The fresh generators: beta through its two kernels, plus every error bound

@@ -316,13 +316,20 @@ TEST(DroneModel, ZonotopeClosedLoopContainsTheTrueFlight) {
   st.stride = 23;
   st.sensor_box_m = 0.005;
   std::size_t checked = 0;
+  // The parameters are drawn at their bounds 40 % of the time (draw()): the
+  // constant parameters' symbols (their first-order effect kept, the rest bounded)
+  // are tested where the rest is largest. The 3 s tubes cross way point switches
+  // (joins of branches) and the goal (a finished branch: any command within +-s).
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     const TrueFlight f = fly_model(m, 200 + seed, true, 0.0025, 500);
-    const HorizonResult r = monitor_horizon(f.log, open_scene(), m, st, 1.0);
-    checked += check_truth_inside(r, f, 0.0);
-    EXPECT_EQ(r.scores.inclusions, r.scores.comparisons) << "seed " << seed;
+    for (double h : {1.0, 3.0}) {
+      if (h == 3.0 && seed != 1) continue;
+      const HorizonResult r = monitor_horizon(f.log, open_scene(), m, st, h);
+      checked += check_truth_inside(r, f, 0.0);
+      EXPECT_EQ(r.scores.inclusions, r.scores.comparisons) << "seed " << seed << " h " << h;
+    }
   }
-  EXPECT_GT(checked, 1000u);
+  EXPECT_GT(checked, 1500u);
 }
 
 TEST(DroneModel, AWrongModelIsCaught) {

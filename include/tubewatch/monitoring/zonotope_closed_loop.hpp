@@ -20,24 +20,35 @@
 //  1. Each branch's command u = kp (target - w - n), n in [-r, r] a fresh
 //     generator per axis. Saturation: clamp(x) = lambda x + rho(x) for x in
 //     [a, b], lambda the chord's slope and rho's extremes at a, b and the kinks
-//     (a linear enclosure that keeps a fraction lambda of the feedback); a finished branch (after the goal: any command within
-//     +-s) has u = -kp w + sigma with |sigma| <= s + kp max|w| + kp r, which
-//     holds every value of [-s, s] for every eps. The command is pushed into
-//     the ring with its send time.
+//     (a linear enclosure that keeps a fraction lambda of the feedback); a
+//     finished branch (after the goal) has u = sigma, |sigma| <= s, a fresh
+//     term. The command is pushed into the ring with its send time.
 //  2. The acting command over [t, t + dt] is a command in force at some time
 //     of [t - L_hi, t + dt - L_lo] (DelayLine's rule): a = u_first + delta(t),
 //     delta in hull(0, u_m - u_first) over the window's commands (plus, before
 //     the known commands, any |u| <= u_max): the first command exactly, the rest
 //     a bounded term (its range from the correlated differences, which are small).
 //  3. The true dynamics v' = (k R(psi) a - v)/tau + d differ from the nominal
-//     (k0 R0 a - v)/tau0 by eta = (k R / tau - k0 R0 / tau0) a - (1/tau - 1/tau0) v,
-//     bounded by interval arithmetic over the parameter box and the ranges of a
-//     and v over the tick. So v' = (F - v)/tau0 with F = k0 R0 u_first + beta(t),
-//     |beta_i| <= k0_i (|R0| delta)_i + tau0_i (|d_i| + |eta_i|), and the exact
+//     (k0 R0 a - v)/tau0 by eta = (k R / tau - k0 R0 / tau0) a - (1/tau - 1/tau0) v.
+//     The constant parameters are symbols of their own: p = p0 + D eta_p for
+//     k_x, k_y, k_z, tau_x, tau_y, tau_z and psi (generators 0..6 in every
+//     branch, never reduced). Averaged with a kernel, tau0 eta is its part linear
+//     in eta_p at the acting command's and the velocity's centres (kept in those
+//     generators, so the feedback sees a drone that is, say, 5 % faster, and
+//     cancels it at the way point) plus a rest bounded by the mean value theorem
+//     (sum_j |tau0 J_j(P) D_j - c_j|, J_j(P) an interval enclosure of the partial
+//     derivative over the parameter box), the parameters' whole spread times the
+//     command's spread and the velocity's distance to its centre, and h(p0)
+//     against the nominal matrix R0 of doubles (param_effect in the .cpp). So
+//     v' = (F - v)/tau0 with F = k0 R0 u_first + (first-order part) + beta(t),
+//     |beta_i| <= k0_i (|R0| delta)_i + tau0_i |d_i| + (the rest), and the exact
 //     solution over the tick is v+ = e v + (1 - e) avg_v(F),
 //     w+ = w + g v + (dt - g) avg_w(F), e = exp(-dt/tau0), g = tau0 (1 - e), two
 //     averages with positive kernels, so beta enters through two fresh
 //     generators per axis, one on v ((1 - e) beta) and one on w ((dt - g) beta).
+//     Each kernel's acting command is also in the hull of the window's command
+//     ranges; where that hull is narrower than the decomposition, it is used
+//     (uncorrelated, tighter).
 //  4. Over the tick, w(t + s) = w + s m with m the mean velocity over [0, s], a
 //     convex combination of v and F values: the over-tick box is
 //     box(w) + [0, dt] hull(range v, range F).
@@ -60,10 +71,14 @@
 // whatever it stands for: the join's enclosure below holds for any symbols.
 // Two branches with the same tracker state are joined: with shared generators
 // A1, A2, private ones B1, B2 and centres c1, c2, every point of either is
-// c + A s + B1 e1 + B2 e2 + mu (c1 - c2)/2 + mu (A1 - A2)/2 s, mu = +-1, with
-// c = (c1 + c2)/2, A = (A1 + A2)/2: the centres' half difference is one new
-// generator (mu) and mu (A1 - A2)/2 s lies in the box |A1 - A2|/2 1 (one new
-// generator per coordinate; the other branch's private part taken as 0).
+// c + A s + B1 e1 + B2 e2 + mu (c1 - c2)/2 + sum_g sigma_g (A1 - A2)_g / 2, with
+// c = (c1 + c2)/2, A = (A1 + A2)/2, mu = +-1 and sigma_g = mu s_g (branch 1:
+// mu = 1, sigma = s, e2 = 0; branch 2: mu = -1, sigma = -s, e1 = 0): the centres'
+// half difference is one new generator and each shared generator's half
+// difference another, whole over every coordinate (a box of them, one
+// generator per coordinate, made consecutive ring entries independent, so the
+// latency's term, which bounds their differences, grew with the set). Half
+// differences below kJoinBoxBelow go into a box with the roundings.
 // (A first version held all tracker states in one set with the targets' hull
 // as a fresh bounded command each tick; that made switching more uncertain in
 // turn and the tubes diverged.)
@@ -74,16 +89,23 @@
 // reduction, 2005). Reducing each branch on its own left a join with a branch's
 // box and the other's originals, both counted.
 //
-// Tested against sampled flights of the model (test_drone_model.cpp).
-// Status: experimental, off by default (ClosedLoopSettings::zonotope). With point
-// parameters it keeps the loop's contraction through way point switches: on
-// command.txt, 1 mm noise, a 3 s tube ends 0.37 / 0.04 / 0.02 m wide (x along the
-// path: the switching time's spread), where boxes give metres. With the
-// identified intervals it diverges: the parameters' spread enters each tick as a
-// fresh bounded term proportional to the command's and the velocity's ranges,
-// which feeds the set's size back. Next: the constant parameters as symbols of
-// their own (their first-order effect kept in the generators, only the
-// second-order rest bounded each tick).
+// After the goal a branch's command is any within +-s: one fresh term per axis and
+// tick, nothing of the law (written as the law plus a bounded rest, its range grew
+// with the set and the set grew exponentially). Ring entries whose successor was
+// certainly sent before the window's start are dropped from the loops.
+//
+// Tested against sampled flights of the model, the parameters at their bounds
+// 40 % of the time, 1 s and 3 s tubes (test_drone_model.cpp).
+// Status: experimental, off by default (ClosedLoopSettings::zonotope; `monitor
+// --closed-loop-set zonotope`). With point parameters it keeps the loop's
+// contraction through way point switches. With the identified intervals
+// (examples/models/tello-u2is-drone.yaml, u2is-paper scene, sensor box 5 mm, 1 s,
+// restart chain): data1.txt (first second dropped) mean width 0.158 m (boxes
+// 0.155), max 1.03 m, no collision, c_sub 1; command.txt mean 0.245 m, max 16.8 m,
+// a collision flagged (boxes: 0.155 m, none); 3 s diverges on data1.txt. What
+// still grows: the latency's term when consecutive commands differ (after a
+// switch, at saturation), the many way point branches of a route with 0.25 m
+// spacing, and the run time (1 ms a tick; boxes: a microsecond).
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -156,6 +178,10 @@ class ZonotopeClosedLoop {
                      std::uint64_t id = kFresh);
   void add_command_generator(Zono& z, std::size_t slot, std::size_t axis, double coef, std::uint64_t id = kFresh);
   static constexpr std::uint64_t kFresh = ~std::uint64_t{0};
+  // The constant parameters' symbols: k_x, k_y, k_z, tau_x, tau_y, tau_z, psi
+  // (p = p0 + radius * symbol), the same ids in every branch and every tube.
+  static constexpr std::size_t kParams = 7;
+  static constexpr std::uint64_t kParamId = std::uint64_t{1} << 61;
   std::uint64_t tick_id(std::size_t code) const noexcept { return (ticks_ << 4) | code; }
   static std::array<double, 3> radius(const std::array<std::vector<double>, 3>& coefficients);
   static std::array<double, 3> radius_w(const Zono& z) { return radius(z.gw); }
@@ -165,6 +191,7 @@ class ZonotopeClosedLoop {
   // Reduction: the same symbols in every branch (chosen in the largest), boxed
   // into generators with the same ids (base + coordinate).
   void reduce_all();
+  bool reduce_largest();  // false when no branch is over max_generators_
   void reduce(Zono& z, const std::vector<std::uint64_t>& ids, std::uint64_t base);
   // One branch's tick after the command push: returns its over-tick box.
   PositionBox tick(Branch& b, const Interval& dt, const std::vector<std::size_t>& window, bool unknown);
@@ -175,6 +202,8 @@ class ZonotopeClosedLoop {
   std::size_t max_branches_, max_generators_;
   std::array<double, 3> k0_{}, tau0_{}, dmid_{}, drad_{};
   double psi0_ = 0.0, c0_ = 1.0, s0_ = 0.0;
+  std::array<double, 3> dk_{}, dtau_{};  // the parameters' radii around k0_, tau0_ (rounded up)
+  double dpsi_ = 0.0;
   std::uint64_t next_id_ = std::uint64_t{1} << 62;  // unique symbols (joins, reductions, starts)
   std::uint64_t ticks_ = 0;                          // ticks since reset, for tick_id
   // The ring's send times (the same for every branch), entries e_first_ .. e_next_ - 1.
