@@ -106,6 +106,7 @@ void run_identify(const IdentifyOptions& o) {
   const double runtime_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   UncertainModel model = id.model;
   model.name = "identified";
+  model.sensor_box_m = st.sensor_box_m;
   save_model(model, o.out);
 
   const PooledScores on_train = open_loop_scores(train, model, st.horizon_s, st.stride, st.sensor_box_m);
@@ -209,6 +210,7 @@ void run_identify_drone(const IdentifyOptions& o) {
   const double runtime_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   UncertainModel model = id.model;
   model.name = "identified";
+  model.sensor_box_m = st.sensor_box_m;
   save_model(model, o.out);
   const double warm_up = warm_up_for(model);
   auto held_scores = [&](const UncertainModel& m) {

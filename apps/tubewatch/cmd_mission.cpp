@@ -47,7 +47,7 @@ void run(const MissionOptions& o) {
   if (o.horizon) st.horizon_s = *o.horizon;
   if (o.seed) st.seed = *o.seed;
   Scene scene = !o.scene.empty() ? load_scene(o.scene) : (mf.scene ? load_scene(*mf.scene) : u2is_scene());
-  const std::string model_name = !o.model.empty() ? o.model : mf.model.value_or("paper");
+  const std::string model_name = !o.model.empty() ? o.model : mf.model.value_or("sim-drone");
   const std::optional<UncertainModel> preset = model_preset(model_name);
   const UncertainModel model = preset ? *preset : load_model(model_name);
 
@@ -87,7 +87,7 @@ const Registration register_mission{
            ->check(CLI::ExistingFile);
        sub.add_option("--scene", o->scene, "Scene YAML (overrides the mission file's; default: built-in U2IS)")
            ->check(CLI::ExistingFile);
-       sub.add_option("--model", o->model, "Model: a preset (paper) or a model YAML (default: the mission file's, or paper)");
+       sub.add_option("--model", o->model, "Model: a preset (paper, paper-eq8, sim-drone) or a model YAML (default: the mission file's, or sim-drone: the simulated drone's identified model)");
        sub.add_option("--horizon", o->horizon, "Monitor horizon, s")->check(CLI::PositiveNumber);
        sub.add_option("--seed", o->seed, "Seed of the simulator and the planner");
        sub.add_option("--report", o->report, "Folder to write mission.json (result, events, plans) into");

@@ -182,6 +182,7 @@ void run_online(const MonitorOptions& o) {
   const FlightLog log = drop_first_seconds(read_flight_log(o.log), o.skip);
   const Scene scene = o.scene.empty() ? u2is_scene() : load_scene(o.scene);
   const UncertainModel model = resolve_model(o.model);
+  if (!o.was_given("--sensor-box") && model.sensor_box_m) st.monitor.sensor_box_m = *model.sensor_box_m;
   if (!o.path.empty()) st.closed_loop.path = read_path_csv(o.path);
   const OnlineReplayResult r = replay_online(log, scene, model, st);
 
@@ -274,7 +275,7 @@ void run_monitor(const MonitorOptions& o) {
   }
   st.horizons_s = parse_horizons(o.horizons);
   st.stride = o.stride;
-  st.sensor_box_m = o.sensor_box;
+  st.sensor_box_m = !o.was_given("--sensor-box") && model.sensor_box_m ? *model.sensor_box_m : o.sensor_box;
   st.warm_up_s = o.warm_up;
   if (o.inflation >= 0.0) st.inflation_m = o.inflation;
   st.reach_margin_m = o.reach_margin;
@@ -354,14 +355,14 @@ const Registration register_monitor{{40, "monitor", "Monitor a flight log with g
                               ->check(CLI::ExistingFile);
                           sub.add_option("--path", o->path, "Way points CSV x,y,z (closed loop; default: the log's)")
                               ->check(CLI::ExistingFile);
-                          sub.add_option("--model", o->model, "paper, paper-eq8 or a model YAML file")
+                          sub.add_option("--model", o->model, "paper, paper-eq8, sim-drone or a model YAML file")
                               ->capture_default_str();
                           sub.add_option("--mode", o->mode, "open-loop or closed-loop")->capture_default_str();
                           sub.add_option("--horizons", o->horizons, "Comma-separated horizons, seconds")
                               ->capture_default_str();
                           sub.add_option("--stride", o->stride, "Also start a tube at every K-th measurement (0: off)")
                               ->capture_default_str();
-                          sub.add_option("--sensor-box", o->sensor_box, "Measurement half-width, m (authors: 0.1)")
+                          sub.add_option("--sensor-box", o->sensor_box, "Measurement half-width, m (authors: 0.1; default: the model file's sensor_box, else 0.002)")
                               ->capture_default_str();
                           sub.add_option("--kp", o->kp, "Closed loop: proportional gain, 1/s")->capture_default_str();
                           sub.add_option("--ki", o->ki, "Closed loop: integral gain")->capture_default_str();

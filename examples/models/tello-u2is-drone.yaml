@@ -18,3 +18,4 @@ latency: [0.26999999999999996, 0.31]   # s, the command acts this long after it 
 heading: [0.24454130240823585, 0.34454130240823583]   # rad, the drone applies R(heading) u (14.01 to 19.74 deg)
 u_max: 1   # a priori |u| bound before the known commands
 observation: noisy   # measurement = position + error within the sensor box; the tube encloses the position
+sensor_box: 0.005   # m, the measurement half-width it was identified with (monitor's and mission's default)

@@ -76,8 +76,13 @@ class ModelReader : public YamlReader {
         fail(root["observation"], "observation", "expected 'paper' or 'noisy'");
       }
     }
+    if (root["sensor_box"]) {
+      const double r = number(root["sensor_box"], "sensor_box");
+      if (!(r >= 0.0 && r <= 1.0)) fail(root["sensor_box"], "sensor_box", "must be in [0, 1] m");
+      m.sensor_box_m = r;
+    }
     if (kind == "affine") {
-      check_keys(root, {"kind", "name", "parameters", "observation", "alpha", "alpha_matrix", "beta"});
+      check_keys(root, {"kind", "name", "parameters", "observation", "sensor_box", "alpha", "alpha_matrix", "beta"});
       const bool has_vec = static_cast<bool>(root["alpha"]), has_mat = static_cast<bool>(root["alpha_matrix"]);
       if (has_vec == has_mat) fail(root, "alpha", "give exactly one of 'alpha' (per axis) and 'alpha_matrix'");
       const IntervalVector3 beta = vector(get(root, "beta"), "beta");
@@ -96,7 +101,7 @@ class ModelReader : public YamlReader {
         m.dynamics = am;
       }
     } else if (kind == "lag") {
-      check_keys(root, {"kind", "name", "parameters", "observation", "k", "tau", "beta_v", "v_max", "latency",
+      check_keys(root, {"kind", "name", "parameters", "observation", "sensor_box", "k", "tau", "beta_v", "v_max", "latency",
                         "heading", "u_max"});
       LagVelocityModel l;
       l.k = vector(get(root, "k"), "k");
@@ -240,6 +245,10 @@ std::string model_to_yaml(const UncertainModel& model) {
   if (model.observation != Observation::kPaper) {
     o << "observation: " << to_string(model.observation)
       << "   # measurement = position + error within the sensor box; the tube encloses the position\n";
+  }
+  if (model.sensor_box_m) {
+    o << "sensor_box: " << num(*model.sensor_box_m)
+      << "   # m, the measurement half-width it was identified with (monitor's and mission's default)\n";
   }
   return o.str();
 }

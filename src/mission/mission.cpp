@@ -105,7 +105,8 @@ MissionResult run_mission(const Scene& scene, const UncertainModel& model, const
   OnlineMonitorSettings ms;
   ms.horizon_s = st.horizon_s;
   ms.control_period_s = period;
-  ms.sensor_box_m = st.sensor_box_m.value_or(sim.mocap.noise);
+  // The settings' box, else the one the model was identified with, else the mocap's noise.
+  ms.sensor_box_m = st.sensor_box_m.value_or(model.sensor_box_m.value_or(sim.mocap.noise));
   ms.reach_margin_m = st.pi.final_margin;
   ms.event_capacity = 4096;
 

@@ -107,9 +107,34 @@ UncertainModel paper_eq8_model() {
   return m;
 }
 
+UncertainModel sim_drone_model() {
+  // The numbers of examples/models/sim-drone.yaml, digit for digit (the YAML writer's
+  // round-trip form); ModelPresets.SimDroneIsItsFile checks them against the file.
+  UncertainModel m;
+  m.name = "sim-drone";
+  LagVelocityModel l;
+  l.k = {Interval(0.5845187613307248, 0.670145663835782), Interval(0.17702278941398447, 0.2995826476995931),
+         Interval(0.06257009623729642, 0.19886522903205306)};
+  l.tau = {Interval(0.5400000000000001, 0.6600000000000001), Interval(0.5400000000000001, 0.7700000000000001),
+           Interval(0.13500000000000004, 0.22000000000000003)};
+  l.beta_v = {Interval(-0.016234018334286688, 0.016234018334286688),
+              Interval(-0.015712623886765992, 0.015712623886765992),
+              Interval(-0.034607820127270025, 0.034607820127270025)};
+  l.v_max = {2.0, 2.0, 2.0};
+  l.latency = Interval(0.29, 0.33);
+  l.heading = Interval(0.026273409522334146, 0.2107959355432078);
+  l.u_max = 1.0;
+  m.dynamics = l;
+  m.variation = ParameterVariation::kConstant;
+  m.observation = Observation::kNoisy;
+  m.sensor_box_m = 0.005;
+  return m;
+}
+
 std::optional<UncertainModel> model_preset(const std::string& name) {
   if (name == "paper") return paper_model();
   if (name == "paper-eq8") return paper_eq8_model();
+  if (name == "sim-drone") return sim_drone_model();
   return std::nullopt;
 }
 

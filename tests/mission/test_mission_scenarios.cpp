@@ -11,6 +11,7 @@
 #include "tubewatch/core/error.hpp"
 #include "tubewatch/io/model_file.hpp"
 #include "tubewatch/mission/mission.hpp"
+#include "tubewatch/scene/default_scene.hpp"
 #include "tubewatch/scene/scene_file.hpp"
 
 namespace tubewatch {
@@ -85,6 +86,21 @@ TEST(MissionScenario, DeterministicForASeed) {
   EXPECT_EQ(a.events.size(), b.events.size());
   EXPECT_EQ(a.duration_s, b.duration_s);
   EXPECT_EQ(a.min_clearance_m, b.min_clearance_m);
+}
+
+// Issue 12's target: `tubewatch mission --seed N` (the built-in U2IS arena, the
+// default model sim-drone, identified on simulated flights of seeds 101 and 102, not
+// on these) reaches the goal with no contact for N = 1..5.
+TEST(MissionDefault, ReachesTheGoalWithoutContactForSeeds1To5) {
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    MissionSettings st;
+    st.seed = seed;
+    const MissionResult r = run_mission(u2is_scene(), sim_drone_model(), st);
+    EXPECT_TRUE(r.reached_goal) << "seed " << seed;
+    EXPECT_EQ(r.collisions, 0u) << "seed " << seed;
+    EXPECT_FALSE(r.no_safe_plan) << "seed " << seed;
+    EXPECT_EQ(count(r, "model-failure"), 0u) << "seed " << seed;
+  }
 }
 
 TEST(MissionFile, UnknownKeysAndBadValuesAreInputErrors) {

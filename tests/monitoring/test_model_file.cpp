@@ -12,7 +12,7 @@ namespace tubewatch {
 namespace {
 
 bool same(const UncertainModel& a, const UncertainModel& b) {
-  if (a.variation != b.variation || a.is_affine() != b.is_affine()) return false;
+  if (a.variation != b.variation || a.is_affine() != b.is_affine() || a.sensor_box_m != b.sensor_box_m) return false;
   if (a.is_affine()) {
     const auto &x = a.affine(), &y = b.affine();
     if (x.diagonal != y.diagonal) return false;
@@ -24,7 +24,9 @@ bool same(const UncertainModel& a, const UncertainModel& b) {
     }
     return true;
   }
+  if (a.observation != b.observation) return false;
   const auto &x = a.lag(), &y = b.lag();
+  if (!(x.latency == y.latency) || !(x.heading == y.heading) || x.u_max != y.u_max) return false;
   for (std::size_t i = 0; i < 3; ++i) {
     if (!(x.k[i] == y.k[i]) || !(x.tau[i] == y.tau[i]) || !(x.beta_v[i] == y.beta_v[i]) ||
         x.v_max[i] != y.v_max[i]) {
@@ -52,7 +54,9 @@ TEST(ModelFile, RoundTripIsExact) {
   l.beta_v = {Interval(-0.1, 0.1), Interval(0.0), Interval(-0.05, 0.05)};
   l.v_max = {1.5, 2.0, 0.7};
   lag.dynamics = l;
-  for (const UncertainModel& m : {paper_model(), paper_eq8_model(), coupled, lag}) {
+  UncertainModel drone = sim_drone_model();  // latency, heading, u_max, noisy, sensor box
+  drone.sensor_box_m = 1.0 / 300.0;
+  for (const UncertainModel& m : {paper_model(), paper_eq8_model(), coupled, lag, drone}) {
     const std::string text = model_to_yaml(m);
     const UncertainModel back = parse_model(text, "roundtrip.yaml");
     EXPECT_TRUE(same(m, back)) << text;
@@ -77,6 +81,19 @@ TEST(ModelFile, ExampleFilesLoad) {
   EXPECT_GE(n, 2u);
   // paper.yaml is the preset written out.
   EXPECT_TRUE(same(load_model(dir / "paper.yaml"), paper_model()));
+}
+
+TEST(ModelPresets, SimDroneIsItsFile) {
+  // The preset `sim-drone` (mission's default) is examples/models/sim-drone.yaml,
+  // every bound to the last bit, and the file's name and kind say what it is.
+  const auto file = std::filesystem::path(TUBEWATCH_SOURCE_DIR) / "examples" / "models" / "sim-drone.yaml";
+  const UncertainModel m = load_model(file);
+  EXPECT_TRUE(same(m, sim_drone_model()));
+  EXPECT_EQ(m.name, "sim-drone");
+  ASSERT_TRUE(model_preset("sim-drone").has_value());
+  EXPECT_TRUE(same(*model_preset("sim-drone"), m));
+  EXPECT_TRUE(m.lag().delayed());
+  EXPECT_EQ(m.variation, ParameterVariation::kConstant);
 }
 
 void expect_error(const std::string& yaml, const std::string& field, std::size_t line) {
@@ -106,6 +123,8 @@ TEST(ModelFile, MalformedInputsNameTheField) {
   expect_error("kind: lag\nk: [1, 1, 1]\ntau: [[0, 1], 1, 1]\nbeta_v: [0, 0, 0]\n", "tau.x", 0);
   expect_error("kind: lag\nk: [1, 1, 1]\ntau: [1, 1, 1]\nbeta_v: [0, 0, 0]\nv_max: [1, -1, 1]\n", "v_max.y", 5);
   expect_error("kind: [affine\n", "", 0);
+  expect_error("kind: lag\nk: [1, 1, 1]\ntau: [1, 1, 1]\nbeta_v: [0, 0, 0]\nsensor_box: -0.1\n", "sensor_box", 5);
+  expect_error("kind: affine\nalpha: [1, 1, 1]\nbeta: [0, 0, 0]\nsensor_box: 2\n", "sensor_box", 4);
   EXPECT_THROW(load_model("/nonexistent/model.yaml"), InputError);
 }
 

@@ -70,7 +70,8 @@ struct MissionSettings {
   /// alarms and replans take care of later times (each replan sweeps from its
   /// own time). The moving-obstacle scenario uses 3 s.
   double plan_lookahead_s = 2.0;
-  /// Half-width of the measurement box for the monitor, m; nullopt: the mocap noise.
+  /// Half-width of the measurement box for the monitor, m; nullopt: the model's
+  /// (UncertainModel::sensor_box_m), else the mocap noise.
   std::optional<double> sensor_box_m;
   /// A given first path (start ... goal) instead of the first RRT* plan (replans
   /// still use RRT*). Its segments must be free in the scene.

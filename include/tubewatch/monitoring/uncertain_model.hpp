@@ -107,6 +107,11 @@ struct UncertainModel {
   std::variant<AffineVelocityModel, LagVelocityModel> dynamics;
   ParameterVariation variation = ParameterVariation::kPerSample;
   Observation observation = Observation::kPaper;
+  /// The measurement half-width the model was identified with, m (model files'
+  /// `sensor_box`): monitor and mission use it when they are given none, since
+  /// the model's bounds are fitted to it (a narrower box can fail where the
+  /// model holds).
+  std::optional<double> sensor_box_m;
 
   bool is_affine() const noexcept { return std::holds_alternative<AffineVelocityModel>(dynamics); }
   bool is_lag() const noexcept { return std::holds_alternative<LagVelocityModel>(dynamics); }
@@ -123,7 +128,11 @@ struct UncertainModel {
 UncertainModel paper_model();
 /// The paper's printed eq. (8): as paper_model() but beta_z = [-0.1, 0.1].
 UncertainModel paper_eq8_model();
-/// A preset by name ("paper", "paper-eq8"), or nullopt.
+/// The drone model of the flight simulator's default drone, identified on two
+/// simulated flights (examples/models/sim-drone.yaml: the commands, the held-out
+/// figures; tests check that the two agree). The default model of `mission`.
+UncertainModel sim_drone_model();
+/// A preset by name ("paper", "paper-eq8", "sim-drone"), or nullopt.
 std::optional<UncertainModel> model_preset(const std::string& name);
 
 }  // namespace tubewatch
