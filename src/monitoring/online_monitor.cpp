@@ -145,6 +145,11 @@ void OnlineMonitor::log(OnlineEventKind kind, double t, double value, std::size_
   events_.push_back({kind, t, value, index});
 }
 
+void OnlineMonitor::drain_events(std::vector<OnlineEvent>* out) {
+  out->insert(out->end(), events_.begin(), events_.end());
+  events_.clear();
+}
+
 OnlineUpdate OnlineMonitor::reject(OnlineStatus s, double t) {
   log(OnlineEventKind::kRejected, t_, t, static_cast<std::size_t>(s));
   return {s, verdict_};

@@ -238,6 +238,12 @@ class OnlineMonitor {
   double last_measurement_time() const noexcept { return t_measured_; }
   const OnlineVerdict& verdict() const noexcept { return verdict_; }
   const std::vector<OnlineEvent>& events() const noexcept { return events_; }
+  /// Appends the events logged since the last drain to `out` and empties the log
+  /// (its reserve kept, no allocation in the monitor). A consumer that drains
+  /// after each update (a node publishing them, a soak test counting them) never
+  /// fills the log, so none is dropped however long the monitor runs; without
+  /// draining the log stops at twice event_capacity (events_dropped()).
+  void drain_events(std::vector<OnlineEvent>* out);
   /// Events not stored because the log reached its reserve twice over (never silently: counted).
   std::size_t events_dropped() const noexcept { return events_dropped_; }
   std::size_t outliers() const noexcept { return outliers_total_; }
