@@ -54,16 +54,18 @@ struct HorizonRun {
   std::unique_ptr<OnlineMonitor> monitor;
   OnlineHorizonReplay out;
   std::vector<double> cpu_us, wall_us;
-  std::size_t events_seen = 0;  // monitor events already translated
+  std::vector<OnlineEvent> drained;  // the monitor's events since the last update (drain_events)
   bool have_verdict = false;
   double alarm_since = 0.0;     // time of the update that raised the current alarm
   double anchor_age_sum = 0.0;
 };
 
 void translate_monitor_events(HorizonRun& h) {
-  const std::vector<OnlineEvent>& events = h.monitor->events();
-  for (; h.events_seen < events.size(); ++h.events_seen) {
-    const OnlineEvent& e = events[h.events_seen];
+  // Drained after each update: however long the log, the monitor's event log
+  // never fills, so no event is dropped.
+  h.drained.clear();
+  h.monitor->drain_events(&h.drained);
+  for (const OnlineEvent& e : h.drained) {
     OnlineReplayEvent r;
     r.t = e.t;
     r.value = e.value;
