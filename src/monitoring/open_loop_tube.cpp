@@ -3,6 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
 
 #include "tubewatch/arithmetic/interval_elementary.hpp"
 
@@ -104,7 +107,54 @@ PositionBox OpenLoopPropagator::step(const Interval& dt, const IntervalVector3& 
   return over;
 }
 
+namespace {
+
+// lag_step_coefficients is a pure function of four doubles, called for every
+// branch at every tick of every tube, and a log's steps take few distinct values
+// (the control period with its jitter; tubes from neighbouring samples share all
+// but one step): a direct-mapped memo, per thread, returns the same Intervals
+// without the four exp enclosures (docs/monitor-speed.md: the drone model's
+// closed loop spent a fifth of its time there).
+struct CoefficientMemo {
+  struct Entry {
+    double key[4] = {0, 0, 0, 0};
+    bool used = false;
+    LagStepCoefficients value;
+  };
+  static constexpr std::size_t kSize = 512;
+  Entry entries[kSize];
+};
+
+std::size_t memo_slot(const double (&key)[4]) noexcept {
+  std::uint64_t h = 0x9e3779b97f4a7c15ULL;
+  for (double d : key) {
+    std::uint64_t b = 0;
+    std::memcpy(&b, &d, sizeof b);
+    h = (h ^ b) * 0xff51afd7ed558ccdULL;
+    h ^= h >> 32;
+  }
+  return static_cast<std::size_t>(h % CoefficientMemo::kSize);
+}
+
+LagStepCoefficients compute_lag_step_coefficients(const Interval& dt, const Interval& tau) noexcept;
+
+}  // namespace
+
 LagStepCoefficients lag_step_coefficients(const Interval& dt, const Interval& tau) noexcept {
+  thread_local CoefficientMemo memo;
+  const double key[4] = {dt.lb(), dt.ub(), tau.lb(), tau.ub()};
+  CoefficientMemo::Entry& e = memo.entries[memo_slot(key)];
+  // Compared bit for bit (0 and -0, or NaN, simply miss).
+  if (e.used && std::memcmp(e.key, key, sizeof key) == 0) return e.value;
+  e.value = compute_lag_step_coefficients(dt, tau);
+  std::memcpy(e.key, key, sizeof key);
+  e.used = true;
+  return e.value;
+}
+
+namespace {
+
+LagStepCoefficients compute_lag_step_coefficients(const Interval& dt, const Interval& tau) noexcept {
   LagStepCoefficients c;
   // e = exp(-dt/tau): decreasing in dt, increasing in tau.
   const Interval e_lo_arg = -(Interval(dt.ub()) / Interval(tau.lb()));
@@ -118,6 +168,8 @@ LagStepCoefficients lag_step_coefficients(const Interval& dt, const Interval& ta
   c.rest = (dt - c.g) & Interval(0.0, dt.ub());
   return c;
 }
+
+}  // namespace
 
 Interval lag_axis_advance(const Interval& dt, const LagStepCoefficients& c, const Interval& ku, const Interval& tau,
                           const Interval& beta_v, Interval& w, Interval& v) noexcept {
@@ -206,7 +258,18 @@ IntervalVector3 lag_velocity_enclosure(const VelocityHistory& h, double sensor_b
 
 IntervalVector3 rotate_command(const Interval& heading, const IntervalVector3& u) noexcept {
   if (heading.lb() == 0.0 && heading.ub() == 0.0) return u;
-  const Interval c = cos(heading), sn = sin(heading);
+  // The heading is a model constant: its cos and sin enclosures, memoised per
+  // thread for the last heading seen (the same Intervals, without two libm calls
+  // and their outward steps at every tick).
+  thread_local double last_lb = std::numeric_limits<double>::quiet_NaN(), last_ub = last_lb;
+  thread_local Interval c_memo, s_memo;
+  if (!(heading.lb() == last_lb && heading.ub() == last_ub) || std::signbit(heading.lb()) != std::signbit(last_lb)) {
+    c_memo = cos(heading);
+    s_memo = sin(heading);
+    last_lb = heading.lb();
+    last_ub = heading.ub();
+  }
+  const Interval c = c_memo, sn = s_memo;
   return {c * u[0] - sn * u[1], sn * u[0] + c * u[1], u[2]};
 }
 

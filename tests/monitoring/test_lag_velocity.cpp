@@ -5,9 +5,11 @@
 // than the a priori bound.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <vector>
 
 #include "support/shared_data.hpp"
 #include "tubewatch/io/flight_log_csv.hpp"
@@ -78,6 +80,37 @@ std::size_t escapes_on_one_flight(std::mt19937_64& rng, const LagVelocityModel& 
     t += dt;
   }
   return escapes;
+}
+
+// lag_step_coefficients memoises per thread (open_loop_tube.cpp): whatever the
+// order, the evictions and the collisions in its 512 slots, a query returns the
+// very Intervals of the first computation, and they enclose exp(-dt/tau) at
+// sampled points (a memo returning a wrong entry would fail one or the other).
+TEST(LagVelocity, MemoisedStepCoefficientsAreTheComputedOnes) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> udt(0.008, 0.012), utau(0.1, 1.2), u01(0.0, 1.0);
+  struct Query {
+    Interval dt, tau;
+    LagStepCoefficients c;
+  };
+  std::vector<Query> q;
+  for (int n = 0; n < 3000; ++n) {
+    const double d = udt(rng), t = utau(rng);
+    const Interval dt(d, d + (n % 3 == 0 ? 0.0 : 1e-6)), tau(t, t * (1.0 + 0.1 * (n % 2)));
+    q.push_back({dt, tau, lag_step_coefficients(dt, tau)});
+  }
+  std::shuffle(q.begin(), q.end(), rng);
+  for (const Query& x : q) {
+    const LagStepCoefficients c = lag_step_coefficients(x.dt, x.tau);
+    EXPECT_TRUE(c.e == x.c.e && c.g == x.c.g && c.rest == x.c.rest);
+    const double d = x.dt.lb() + u01(rng) * (x.dt.ub() - x.dt.lb());
+    const double t = x.tau.lb() + u01(rng) * (x.tau.ub() - x.tau.lb());
+    const long double e = std::exp(-static_cast<long double>(d) / t);
+    EXPECT_LE(c.e.lb(), e);
+    EXPECT_GE(c.e.ub(), e);
+    EXPECT_LE(c.g.lb(), t * (1 - e));
+    EXPECT_GE(c.g.ub(), t * (1 - e));
+  }
 }
 
 TEST(LagVelocity, SampledTrajectoriesNeverEscapeTheEnclosure) {
