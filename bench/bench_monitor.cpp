@@ -10,6 +10,7 @@
 #include <filesystem>
 
 #include "tubewatch/io/flight_log_csv.hpp"
+#include "tubewatch/io/model_file.hpp"
 #include "tubewatch/monitoring/closed_loop_stepper.hpp"
 #include "tubewatch/monitoring/monitor.hpp"
 #include "tubewatch/scene/default_scene.hpp"
@@ -27,7 +28,8 @@ const FlightLog* authors_log() {
   return log;
 }
 
-void run(benchmark::State& state, MonitorMode mode, std::vector<double> horizons, std::size_t stride) {
+void run(benchmark::State& state, MonitorMode mode, std::vector<double> horizons, std::size_t stride,
+         const UncertainModel& model = paper_model(), double sensor_box = 0.1) {
   const FlightLog* log = authors_log();
   if (log == nullptr) {
     state.SkipWithError("../shared/data/tello-u2is/command.txt not found");
@@ -38,11 +40,11 @@ void run(benchmark::State& state, MonitorMode mode, std::vector<double> horizons
   st.mode = mode;
   st.horizons_s = std::move(horizons);
   st.stride = stride;
-  st.sensor_box_m = 0.1;
+  st.sensor_box_m = sensor_box;
   st.keep_steps = false;
   std::size_t tubes = 0;
   for (auto _ : state) {
-    const MonitorResult r = monitor_flight(*log, scene, paper_model(), st);
+    const MonitorResult r = monitor_flight(*log, scene, model, st);
     tubes = 0;
     for (const auto& h : r.horizons) tubes += h.tubes.size();
     benchmark::DoNotOptimize(tubes);
@@ -62,7 +64,16 @@ void BM_MonitorClosedLoop1sStride1Rounding(benchmark::State& s) {
   set_tick_rounding(TickRounding::kAuto);
 }
 
+// Issue 12's target: the drone model, closed loop, 1 s, a tube from every sample of
+// command.txt, <= 0.25 s (the general tick: docs/monitor-speed.md).
+void BM_MonitorClosedLoop1sStride1Drone(benchmark::State& s) {
+  const UncertainModel m =
+      load_model(std::filesystem::path(TUBEWATCH_SOURCE_DIR) / "examples/models/tello-u2is-drone.yaml");
+  run(s, MonitorMode::kClosedLoop, {1}, 1, m, m.sensor_box_m.value_or(0.005));
+}
+
 BENCHMARK(BM_MonitorOpenLoopPaperTable)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MonitorClosedLoop1sStride1Drone)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MonitorOpenLoop1sStride1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MonitorClosedLoop1sStride1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MonitorClosedLoopPaperTable)->Unit(benchmark::kMillisecond);

@@ -99,7 +99,18 @@ void BM_OnlineUpdateLag(benchmark::State& state) {
   replay_online(state, load_model(p), st);
 }
 
+// Issue 12's target: the drone model (latency, heading, noisy measurements), p99 <
+// 100 us at 1 s and 3 s.
+void BM_OnlineUpdateDrone(benchmark::State& state) {
+  const UncertainModel m =
+      load_model(std::filesystem::path(TUBEWATCH_SOURCE_DIR) / "examples/models/tello-u2is-drone.yaml");
+  OnlineMonitorSettings st;
+  st.sensor_box_m = m.sensor_box_m.value_or(0.005);
+  replay_online(state, m, st);
+}
+
 BENCHMARK(BM_OnlineUpdate)->Name("OnlineUpdate")->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OnlineUpdateDrone)->Name("OnlineUpdateDrone")->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OnlineUpdateLag)->Name("OnlineUpdateLag")->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond);
 
 }  // namespace
