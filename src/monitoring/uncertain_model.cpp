@@ -40,6 +40,23 @@ void check_bounded(const Interval& x, const std::string& what) {
   }
 }
 
+// Physical ranges (issue 13, item 4): a bounded but absurd parameter (k = 1e300)
+// would be monitored and print a 300-digit width. The limits are far beyond any
+// drone and any identification, so they only reject what is not a model.
+constexpr double kMaxGain = 100.0;       // alpha, k: (m/s) per command unit
+constexpr double kMaxDrift = 100.0;      // beta: m/s
+constexpr double kMaxAccel = 1000.0;     // beta_v: m/s^2
+constexpr double kMaxTau = 100.0;        // s
+constexpr double kMaxSpeed = 100.0;      // v_max: m/s
+constexpr double kMaxCommand = 100.0;    // u_max: command units (the logs' rule too)
+
+void check_within(const Interval& x, const std::string& what, double limit, const char* unit) {
+  if (!(x.lb() >= -limit && x.ub() <= limit)) {
+    throw SettingError("model parameter " + what + " must lie within +-" + std::to_string(static_cast<int>(limit)) +
+                       " " + unit);
+  }
+}
+
 const char* kAxis[3] = {"x", "y", "z"};
 
 }  // namespace
@@ -48,9 +65,12 @@ void UncertainModel::validate() const {
   if (const auto* a = std::get_if<AffineVelocityModel>(&dynamics)) {
     for (std::size_t i = 0; i < 3; ++i) {
       for (std::size_t j = 0; j < 3; ++j) {
-        check_bounded(a->alpha[i][j], std::string("alpha[") + kAxis[i] + "][" + kAxis[j] + "]");
+        const std::string name = std::string("alpha[") + kAxis[i] + "][" + kAxis[j] + "]";
+        check_bounded(a->alpha[i][j], name);
+        check_within(a->alpha[i][j], name, kMaxGain, "(m/s) per command unit");
       }
       check_bounded(a->beta[i], std::string("beta.") + kAxis[i]);
+      check_within(a->beta[i], std::string("beta.") + kAxis[i], kMaxDrift, "m/s");
     }
     if (a->diagonal) {
       for (std::size_t i = 0; i < 3; ++i) {
@@ -71,8 +91,11 @@ void UncertainModel::validate() const {
     if (!(l.tau[i].lb() > 0.0)) {
       throw SettingError(std::string("model parameter tau.") + kAxis[i] + " must be > 0 s");
     }
-    if (!(l.v_max[i] > 0.0) || !std::isfinite(l.v_max[i])) {
-      throw SettingError(std::string("model parameter v_max.") + kAxis[i] + " must be > 0 m/s");
+    check_within(l.k[i], std::string("k.") + kAxis[i], kMaxGain, "(m/s) per command unit");
+    check_within(l.tau[i], std::string("tau.") + kAxis[i], kMaxTau, "s");
+    check_within(l.beta_v[i], std::string("beta_v.") + kAxis[i], kMaxAccel, "m/s^2");
+    if (!(l.v_max[i] > 0.0) || !(l.v_max[i] <= kMaxSpeed)) {
+      throw SettingError(std::string("model parameter v_max.") + kAxis[i] + " must be > 0 and at most 100 m/s");
     }
   }
   check_bounded(l.latency, "latency");
@@ -83,8 +106,8 @@ void UncertainModel::validate() const {
   if (!(l.heading.lb() >= -3.2) || !(l.heading.ub() <= 3.2)) {
     throw SettingError("model parameter heading must lie in [-pi, pi] rad");
   }
-  if (!(l.u_max > 0.0) || !std::isfinite(l.u_max)) {
-    throw SettingError("model parameter u_max must be a finite command bound > 0");
+  if (!(l.u_max > 0.0) || !(l.u_max <= kMaxCommand)) {
+    throw SettingError("model parameter u_max must be a command bound > 0 and at most 100");
   }
 }
 

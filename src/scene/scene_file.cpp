@@ -25,8 +25,17 @@ class Reader : public YamlReader {
 
   Vec3 vec3(const YAML::Node& n, const std::string& field) const {
     if (!n.IsSequence() || n.size() != 3) fail(n, field, "expected a list of 3 numbers [x, y, z]");
-    return {number(n[0], field + "[0]"), number(n[1], field + "[1]"), number(n[2], field + "[2]")};
+    return {metres(n[0], field + "[0]"), metres(n[1], field + "[1]"), metres(n[2], field + "[2]")};
   }
+
+  // A position, size or margin within the physical range (issue 13, item 4): 10 km
+  // (an arena of 1e300 m was planned in as if it were a room; the logs' rule too).
+  double metres(const YAML::Node& n, const std::string& field) const {
+    const double v = number(n, field);
+    if (!(std::fabs(v) <= kMaxMetres)) fail(n, field, "beyond the physical range of +-10 km");
+    return v;
+  }
+  static constexpr double kMaxMetres = 1e4;
 
   AlignedBox box_min_max(const YAML::Node& map, const std::string& prefix) const {
     const Vec3 lo = vec3(get(map, "min", prefix + "min"), prefix + "min");
@@ -74,6 +83,9 @@ class Reader : public YamlReader {
         if (!v[i].IsSequence() || v[i].size() != 2) fail(v[i], fi, "expected [lo, hi]");
         vel[i][0] = number(v[i][0], fi + "[0]");
         vel[i][1] = number(v[i][1], fi + "[1]");
+        if (!(std::fabs(vel[i][0]) <= 100.0 && std::fabs(vel[i][1]) <= 100.0)) {
+          fail(v[i], fi, "beyond the physical range of +-100 m/s");
+        }
         if (vel[i][0] > vel[i][1]) fail(v[i], fi, "lo > hi");
       }
       o.velocity = vel;
@@ -105,14 +117,14 @@ class Reader : public YamlReader {
       }
     }
     if (const YAML::Node inf = root["inflation"]) {
-      s.inflation = number(inf, "inflation");
+      s.inflation = metres(inf, "inflation");
       if (s.inflation < 0) fail(inf, "inflation", "negative inflation");
     }
     // The planning arena: the arena shrunk by the margin (default: the inflation),
     // so that the drone's centre keeps it from every face as from every obstacle.
     const YAML::Node margin = root["arena_margin"];
     if (margin) {
-      s.arena_margin = number(margin, "arena_margin");
+      s.arena_margin = metres(margin, "arena_margin");
       if (*s.arena_margin < 0) fail(margin, "arena_margin", "negative arena margin");
     }
     const AlignedBox shrunk = s.planning_arena();

@@ -109,5 +109,26 @@ TEST(CliBadInput, AGarbledFieldIsQuotedShortAndEscaped) {
   expect_rejected(r, p.string() + ":5: y: not a number: '" + std::string(60, 'y') + "'... (505 bytes)");
 }
 
+// A model file whose bounds are finite but beyond any drone (k = 1e300 printed a
+// 300-digit tube width): rejected, naming the file and the parameter.
+TEST(CliBadInput, ModelBoundsBeyondThePhysicalRangesNameTheParameter) {
+  const fs::path log = write_file("ok.csv", straight_log());
+  const std::pair<const char*, const char*> cases[] = {
+      {"kind: lag\nk: [1e300, 1, 1]\ntau: [1, 1, 1]\nbeta_v: [0, 0, 0]\n", "k.x"},
+      {"kind: lag\nk: [1, 1, 1]\ntau: [1, 1e6, 1]\nbeta_v: [0, 0, 0]\n", "tau.y"},
+      {"kind: lag\nk: [1, 1, 1]\ntau: [1, 1, 1]\nbeta_v: [0, 0, [-1e9, 1]]\n", "beta_v.z"},
+      {"kind: affine\nalpha: [1, 1e200, 1]\nbeta: [0, 0, 0]\n", "alpha[y][y]"},
+      {"kind: affine\nalpha: [1, 1, 1]\nbeta: [0, 0, [0, 1e9]]\n", "beta.z"},
+  };
+  for (const auto& [yaml, field] : cases) {
+    const fs::path model = write_file("bad-model.yaml", yaml);
+    const CliRun r = test::run_tubewatch("monitor --log '" + log.string() + "' --model '" + model.string() +
+                                             "' --horizons 0.5 --sensor-box 0",
+                                         temp_dir());
+    expect_rejected(r, model.string());
+    EXPECT_NE(r.err.find(field), std::string::npos) << r.err;
+  }
+}
+
 }  // namespace
 }  // namespace tubewatch

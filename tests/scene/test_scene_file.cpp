@@ -191,6 +191,16 @@ std::vector<BadCase> bad_cases() {
       {"goal closer to a face than the arena margin",
        kArena + "inflation: 0\narena_margin: 0.6\nstart: [1, 1, 1]\ngoal: [3.5, 3.5, 1]\n", 5, "goal"},
       {"syntax error", kArena + "start: [0.5, 0.5, 1\ngoal: [3.5, 3.5, 1]\n", 0, "(syntax)"},
+      {"arena beyond 10 km", "arena: {min: [-1e300, 0, 0], max: [4, 4, 2]}\n" + kEnds, 1, "arena.min[0]"},
+      {"obstacle beyond 10 km", kArena + "obstacles:\n  - {name: a, origin: [1e9, 1, 1], size: [1, 1, 1]}\n" + kEnds, 3,
+       "obstacles[0].origin[0]"},
+      {"obstacle size beyond 10 km", kArena + "obstacles:\n  - {name: a, origin: [1, 1, 1], size: [1, 2e4, 1]}\n" + kEnds,
+       3, "obstacles[0].size[1]"},
+      {"velocity beyond 100 m/s",
+       kArena + "obstacles:\n  - {name: a, min: [1, 1, 1], max: [2, 2, 2], velocity: [[0, 0], [0, 1e6], [0, 0]]}\n" +
+           kEnds,
+       3, "obstacles[0].velocity[1]"},
+      {"inflation beyond 10 km", kArena + "inflation: 1e7\n" + kEnds, 2, "inflation"},
   };
 }
 

@@ -118,8 +118,11 @@ struct UncertainModel {
   const AffineVelocityModel& affine() const { return std::get<AffineVelocityModel>(dynamics); }
   const LagVelocityModel& lag() const { return std::get<LagVelocityModel>(dynamics); }
 
-  /// Throws SettingError when a parameter is empty, unbounded, tau/v_max/u_max not
-  /// positive, the latency negative or over 5 s, or the heading beyond +-pi.
+  /// Throws SettingError, naming the parameter, when one is empty, unbounded,
+  /// tau/v_max/u_max not positive, the latency negative or over 5 s, the heading
+  /// beyond +-pi, or a bound beyond the physical ranges: |alpha|, |k| <= 100 (m/s)
+  /// per command unit, |beta| <= 100 m/s, |beta_v| <= 1000 m/s^2, tau <= 100 s,
+  /// v_max <= 100 m/s, u_max <= 100.
   void validate() const;
 };
 
