@@ -58,6 +58,19 @@ inline Scene online_test_scene() {
   return s;
 }
 
+/// The monitor's input at time t: the measured position, the command the follower
+/// computed from it (o) and the follower's state after that step.
+inline OnlineMeasurement follower_measurement(double t, const Vec3& measured, const FollowerOutput& o,
+                                              const PathFollower& follower) {
+  OnlineMeasurement m;
+  m.t = t;
+  m.position = measured;
+  m.command = o.command;
+  m.tracker = follower.tracker().state();
+  m.pi = follower.pi_state();
+  return m;
+}
+
 /// n control loops of period dt along the route, in the model, seeded.
 inline OnlineTrueFlight fly_model(const UncertainModel& model, const ClosedLoopRoute& route, std::size_t n,
                                   double dt, double noise, std::uint64_t seed) {
@@ -71,13 +84,7 @@ inline OnlineTrueFlight fly_model(const UncertainModel& model, const ClosedLoopR
     const double t = static_cast<double>(k) * dt;
     const Vec3 measured{w.x + un(rng), w.y + un(rng), w.z + un(rng)};
     const FollowerOutput o = follower.step(measured);
-    OnlineMeasurement m;
-    m.t = t;
-    m.position = measured;
-    m.command = o.command;
-    m.tracker = follower.tracker().state();
-    m.pi = follower.pi_state();
-    f.inputs.push_back(m);
+    f.inputs.push_back(follower_measurement(t, measured, o, follower));
     f.truth.push_back(w);
     for (int i = 0; i < 3; ++i) {
       const auto ii = static_cast<std::size_t>(i);

@@ -136,12 +136,7 @@ SoakFigures soak(double seconds, std::uint64_t seed) {
     if (!dropped) {
       const FollowerOutput o = follower.step(measured);
       held = o.command;
-      OnlineMeasurement m;
-      m.t = t;
-      m.position = measured;
-      m.command = o.command;
-      m.tracker = follower.tracker().state();
-      m.pi = follower.pi_state();
+      const OnlineMeasurement m = test::follower_measurement(t, measured, o, follower);
       const auto t0 = std::chrono::steady_clock::now();
       const OnlineUpdate u = main->update(m);
       latencies[filled++] = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
