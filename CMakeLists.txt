@@ -17,6 +17,7 @@ option(TUBEWATCH_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(TUBEWATCH_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(TUBEWATCH_BUILD_BENCH "Build the benchmarks in bench/" ON)
 option(TUBEWATCH_ROS "Build the ROS 1 parts (rosbag I/O, tubewatch_node)" OFF)
+option(TUBEWATCH_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; scripts/fuzz.sh)" OFF)
 
 # Soundness of the interval arithmetic rests on these flags (see
 # include/tubewatch/arithmetic/rounding.hpp): IEEE 754 double arithmetic with
@@ -30,6 +31,19 @@ target_compile_options(tubewatch_flags INTERFACE
 if(TUBEWATCH_SANITIZE)
   target_compile_options(tubewatch_flags INTERFACE
     -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(tubewatch_flags INTERFACE -fsanitize=address,undefined)
+endif()
+if(TUBEWATCH_FUZZ)
+  # libFuzzer ships with clang only (Debian: clang, libclang-rt-14-dev).
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TUBEWATCH_FUZZ needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}: "
+                        "configure with CXX=clang++ (scripts/fuzz.sh does)")
+  endif()
+  # The whole library gets libFuzzer's coverage instrumentation and ASan + UBSan
+  # (a UBSan report aborts, so the fuzzer sees it); the fuzz targets add the
+  # libFuzzer runtime and its main() (fuzz/CMakeLists.txt).
+  target_compile_options(tubewatch_flags INTERFACE
+    -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(tubewatch_flags INTERFACE -fsanitize=address,undefined)
 endif()
 
@@ -122,4 +136,8 @@ if(TUBEWATCH_BUILD_BENCH AND NOT TUBEWATCH_SANITIZE)
 endif()
 if(TUBEWATCH_ROS)
   add_subdirectory(ros)
+endif()
+if(TUBEWATCH_FUZZ)
+  enable_testing()  # the long fuzz runs are ctest entries (label `long`)
+  add_subdirectory(fuzz)
 endif()

@@ -4,6 +4,8 @@
 # idempotent, and quiet when nothing is missing.
 #   scripts/setup-debian.sh          the build, tests and benchmarks
 #   scripts/setup-debian.sh --ros    also ROS 1 (ros_comm) for TUBEWATCH_ROS
+#   scripts/setup-debian.sh --fuzz   also clang and libFuzzer for TUBEWATCH_FUZZ
+#                                    (scripts/fuzz.sh); the options combine
 set -euo pipefail
 
 packages=(
@@ -26,7 +28,20 @@ ros_packages=(                           # ROS 1 (ros_comm 1.15) as Debian 12 sh
   python3-rosmaster python3-rostopic python3-rosbag python3-roslaunch ros-base-python-dev
   python3-std-msgs python3-geometry-msgs python3-nav-msgs python3-visualization-msgs
 )
-if [[ "${1:-}" == "--ros" ]]; then packages+=("${ros_packages[@]}"); fi
+fuzz_packages=(                          # libFuzzer targets (fuzz/, scripts/fuzz.sh)
+  clang                                  # clang++ 14: libFuzzer exists for clang only
+  libclang-rt-14-dev                     # libclang_rt.fuzzer-x86_64.a and clang 14's ASan/UBSan
+                                         # runtimes: only a Recommends (of libclang-common-14-dev),
+                                         # so not pulled in with --no-install-recommends
+  llvm-14                                # llvm-symbolizer: function names and lines in reports
+)
+for arg in "$@"; do
+  case "$arg" in
+    --ros) packages+=("${ros_packages[@]}") ;;
+    --fuzz) packages+=("${fuzz_packages[@]}") ;;
+    *) echo "setup-debian.sh: unknown option '$arg' (expected --ros, --fuzz)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do

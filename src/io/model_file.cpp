@@ -194,7 +194,15 @@ UncertainModel parse_model(std::string_view yaml, const std::string& source_name
     throw InputError({source_name, static_cast<std::size_t>(e.mark.line + 1), ""}, e.msg);
   }
   std::string stem = std::filesystem::path(source_name).stem().string();
-  return ModelReader(source_name).read(root, stem.empty() ? "model" : stem);
+  // Any yaml-cpp exception left while reading the tree (a conversion of a node of
+  // an unexpected type) is bad input too, as in parse_scene: an InputError, never
+  // YAML::Exception escaping to the caller (fuzz/fuzz_model.cpp).
+  try {
+    return ModelReader(source_name).read(root, stem.empty() ? "model" : stem);
+  } catch (const YAML::Exception& e) {
+    throw InputError({source_name, e.mark.line >= 0 ? static_cast<std::size_t>(e.mark.line) + 1 : 0, "(structure)"},
+                     e.msg);
+  }
 }
 
 UncertainModel load_model(const std::filesystem::path& path) {

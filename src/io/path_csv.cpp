@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <istream>
 #include <string>
 
 #include "tubewatch/core/bad_input.hpp"
@@ -29,8 +30,11 @@ std::string num(double v) {
 
 std::vector<Vec3> read_path_csv(const std::filesystem::path& file) {
   std::ifstream in(file);
-  const std::string name = file.string();
-  if (!in) throw InputError({name, 0, ""}, "cannot open path file");
+  if (!in) throw InputError({file.string(), 0, ""}, "cannot open path file");
+  return read_path_csv(in, file.string());
+}
+
+std::vector<Vec3> read_path_csv(std::istream& in, const std::string& name) {
   std::string line;
   std::size_t lineno = 0;
   bool header = false;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <memory>
 #include <set>
 #include <sstream>
@@ -315,6 +316,9 @@ struct Reader {
   void keys(const YAML::Node& map, const std::string& prefix, const std::set<std::string>& allowed) const {
     if (!map.IsMap()) fail(map, prefix, "expected a map");
     for (const auto& kv : map) {
+      // A complex key (`? [a]: 1`): yaml-cpp's as<std::string>() would throw its own
+      // BadConversion, not an InputError (found by fuzz/fuzz_mission.cpp).
+      if (kv.first.IsSequence() || kv.first.IsMap()) fail(kv.first, prefix + "(key)", "a key must be a name");
       const std::string k = kv.first.as<std::string>();
       if (!allowed.count(k)) fail(kv.first, prefix + k, "unknown key");
     }
@@ -328,6 +332,21 @@ struct Reader {
       fail(n, field, "expected a number");
     }
   }
+  // A whole number or a name: yaml-cpp's as<T>() throws its own BadConversion on
+  // `seed: abc`, `iterations: [1]` or `scene: {a: 1}`; an InputError naming the
+  // field instead (found by fuzz/fuzz_mission.cpp).
+  template <class T>
+  T whole(const YAML::Node& n, const std::string& field) const {
+    try {
+      return n.as<T>();
+    } catch (const YAML::Exception&) {
+      fail(n, field, "expected a whole number >= 0");
+    }
+  }
+  std::string name(const YAML::Node& n, const std::string& field) const {
+    if (n.IsSequence() || n.IsMap()) fail(n, field, "expected a file name");
+    return n.as<std::string>();
+  }
   Vec3 vec(const YAML::Node& n, const std::string& field) const {
     if (!n.IsSequence() || n.size() != 3) fail(n, field, "expected [x, y, z]");
     return {num(n[0], field), num(n[1], field), num(n[2], field)};
@@ -337,12 +356,18 @@ struct Reader {
 }  // namespace
 
 MissionFile load_mission_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError({path.string(), 0, ""}, "cannot open the mission file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_mission_file(text.str(), path);
+}
+
+MissionFile parse_mission_file(std::string_view yaml, const std::filesystem::path& path) {
   Reader rd{path.string()};
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path.string());
-  } catch (const YAML::BadFile&) {
-    throw InputError({path.string(), 0, ""}, "cannot open the mission file");
+    root = YAML::Load(std::string(yaml));
   } catch (const YAML::Exception& e) {
     throw InputError({path.string(), static_cast<std::size_t>(e.mark.line + 1), ""}, e.msg);
   }
@@ -352,13 +377,13 @@ MissionFile load_mission_file(const std::filesystem::path& path) {
   rd.keys(root, "", {"scene", "model", "horizon", "seed", "max_duration", "hold", "plan_lookahead", "sensor_box",
                      "replan", "planner", "wind", "mocap", "gusts", "first_path", "expect", "description"});
   const std::filesystem::path dir = path.parent_path();
-  if (root["scene"]) mf.scene = dir / root["scene"].as<std::string>();
+  if (root["scene"]) mf.scene = dir / rd.name(root["scene"], "scene");
   if (root["model"]) {
-    const std::string m = root["model"].as<std::string>();
+    const std::string m = rd.name(root["model"], "model");
     mf.model = model_preset(m) ? m : (dir / m).string();
   }
   if (root["horizon"]) s.horizon_s = rd.num(root["horizon"], "horizon");
-  if (root["seed"]) s.seed = root["seed"].as<std::uint64_t>();
+  if (root["seed"]) s.seed = rd.whole<std::uint64_t>(root["seed"], "seed");
   if (root["max_duration"]) s.max_duration_s = rd.num(root["max_duration"], "max_duration");
   if (root["hold"]) s.hold_s = rd.num(root["hold"], "hold");
   if (root["plan_lookahead"]) s.plan_lookahead_s = rd.num(root["plan_lookahead"], "plan_lookahead");
@@ -368,11 +393,11 @@ MissionFile load_mission_file(const std::filesystem::path& path) {
     if (n["cooldown"]) s.replan_cooldown_s = rd.num(n["cooldown"], "replan.cooldown");
     if (n["inflation_step"]) s.inflation_step_m = rd.num(n["inflation_step"], "replan.inflation_step");
     if (n["inflation_limit"]) s.inflation_limit_m = rd.num(n["inflation_limit"], "replan.inflation_limit");
-    if (n["max_replans"]) s.max_replans = n["max_replans"].as<std::size_t>();
+    if (n["max_replans"]) s.max_replans = rd.whole<std::size_t>(n["max_replans"], "replan.max_replans");
   }
   if (const YAML::Node n = root["planner"]) {
     rd.keys(n, "planner.", {"iterations", "step"});
-    if (n["iterations"]) s.planner.max_iterations = n["iterations"].as<std::size_t>();
+    if (n["iterations"]) s.planner.max_iterations = rd.whole<std::size_t>(n["iterations"], "planner.iterations");
     if (n["step"]) s.planner.step = rd.num(n["step"], "planner.step");
   }
   if (const YAML::Node n = root["wind"]) {

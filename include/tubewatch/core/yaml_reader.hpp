@@ -52,6 +52,12 @@ class YamlReader {
   /// Rejects keys of `map` outside `allowed`; the field reported is prefix + key.
   void check_keys(const YAML::Node& map, const std::string& prefix, const std::set<std::string>& allowed) const {
     for (const auto& kv : map) {
+      // A complex key (`? [a, b]: 1`, `? {a: 1}: 2`) names no field, and yaml-cpp's
+      // as<std::string>() throws its own BadConversion on it, not an InputError
+      // (found by fuzz/fuzz_model.cpp).
+      if (kv.first.IsSequence() || kv.first.IsMap()) {
+        fail(kv.first, prefix + "(key)", "a key must be a name, not a list or a mapping");
+      }
       const std::string key = kv.first.as<std::string>();
       if (!allowed.count(key)) {
         std::string list;

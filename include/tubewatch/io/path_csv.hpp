@@ -3,6 +3,8 @@
 // goal. Also the tree CSV of `tubewatch plan --tree`: `x0,y0,z0,x1,y1,z1`, one
 // edge (parent -> child) a row.
 #include <filesystem>
+#include <iosfwd>
+#include <string>
 #include <vector>
 
 #include "tubewatch/geometry/vec3.hpp"
@@ -15,6 +17,10 @@ namespace tubewatch {
 /// path. A message quotes at most 60 characters of the offending text,
 /// non-printable bytes escaped.
 std::vector<Vec3> read_path_csv(const std::filesystem::path& file);
+
+/// Reads a path CSV from a stream; `source_name` is the file named in error
+/// messages. Throws InputError like the file version.
+std::vector<Vec3> read_path_csv(std::istream& in, const std::string& source_name);
 
 /// Writes `path` as a path CSV (shortest round-trip numbers). Throws InputError
 /// when the file cannot be written.

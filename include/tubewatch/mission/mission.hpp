@@ -35,6 +35,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "tubewatch/control/pi_settings.hpp"
@@ -133,5 +134,10 @@ struct MissionFile {
   std::optional<std::string> model;  ///< a file path (resolved) or a preset name
 };
 MissionFile load_mission_file(const std::filesystem::path& path);
+
+/// Parses mission YAML text as if read from `path` (which names the file in
+/// messages; relative scene and model files are resolved against its folder).
+/// Throws InputError like load_mission_file.
+MissionFile parse_mission_file(std::string_view yaml, const std::filesystem::path& path);
 
 }  // namespace tubewatch

@@ -1,0 +1,44 @@
+# libFuzzer targets, one per reader of outside input (option TUBEWATCH_FUZZ, clang
+# only; the top-level CMakeLists.txt compiles the whole library with
+# -fsanitize=fuzzer-no-link,address,undefined then). Run them with
+# scripts/fuzz.sh, which builds the seed corpora (from examples/ and ../shared/data)
+# and the dictionaries of this folder into the build tree.
+#
+#   fuzz_scene        scene YAML        parse_scene          scene/scene_file.hpp
+#   fuzz_model        model YAML        parse_model          io/model_file.hpp
+#   fuzz_mission      mission YAML      parse_mission_file   mission/mission.hpp
+#   fuzz_flight_log   flight log CSV    read_flight_log      io/flight_log_csv.hpp (both formats)
+#   fuzz_path_csv     path CSV          read_path_csv        io/path_csv.hpp
+#   fuzz_tello_state  Tello state text  parse_tello_state    tello/tello_state.hpp
+set(tw_fuzz_targets scene model mission flight_log path_csv tello_state)
+set(tw_fuzz_libs_scene tubewatch_scene)
+set(tw_fuzz_libs_model tubewatch_io tubewatch_monitoring)   # UncertainModel::validate
+set(tw_fuzz_libs_mission tubewatch_mission)
+set(tw_fuzz_libs_flight_log tubewatch_io)
+set(tw_fuzz_libs_path_csv tubewatch_io)
+set(tw_fuzz_libs_tello_state tubewatch_tello)
+if(TUBEWATCH_ROS)
+  #   fuzz_rosbag     ROS 1 bag         read_flight_bag      ros/include/tubewatch_ros/flight_bag.hpp
+  # (scripts/fuzz.sh --ros). No long job: it finds an out-of-memory inside
+  # Debian's rosbag within seconds (fuzz/fuzz_rosbag.cpp says which), still open.
+  list(APPEND tw_fuzz_targets rosbag)
+  set(tw_fuzz_libs_rosbag tubewatch_ros)
+endif()
+
+foreach(t IN LISTS tw_fuzz_targets)
+  add_executable(fuzz_${t} fuzz_${t}.cpp)
+  target_link_libraries(fuzz_${t} PRIVATE ${tw_fuzz_libs_${t}})
+  target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+  set_target_properties(fuzz_${t} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+  # The long job (issue 13: 10^7 executions per target), label `long`:
+  #   ctest --test-dir build-fuzz -L long --output-on-failure
+  if(t STREQUAL "rosbag")
+    continue()
+  endif()
+  add_test(NAME fuzz_long_${t}
+           COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh --build-dir ${CMAKE_BINARY_DIR} --no-build --jobs 1
+                   --runs 10000000 --targets ${t}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  # One at a time even under ctest -j: each one keeps a core busy for hours.
+  set_tests_properties(fuzz_long_${t} PROPERTIES LABELS "long;fuzz" TIMEOUT 14400 RUN_SERIAL TRUE)
+endforeach()
