@@ -10,8 +10,8 @@
 // Buffer::ensureCapacity: malloc(1157627904) from a 15 KB input), an out-of-memory
 // within seconds. A fix belongs before rosbag: a walk over the bag's records
 // checking every length field against the file size (and chunk sizes before
-// decompression), in read_bag_records. The target also runs at only tens of
-// executions per second (a file written and a bag opened per input).
+// decompression), in read_bag_records. The target is also slow: 4 executions per
+// second in its one 60 s run (a file written and a bag opened per input).
 #include <unistd.h>
 
 #include <cstddef>

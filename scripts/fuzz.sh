@@ -87,10 +87,10 @@ if [[ $build -eq 1 ]]; then
 fi
 
 # --- seed corpora (derived seeds are rebuilt at every run) ----------------------
-rm -rf "$out/seeds"
 mkdir -p "$out/seeds" "$out/logs"
 seed_dirs() {  # the read-only seed folders of target $1, one a line
   local s="$out/seeds/$1"
+  rm -rf "$s"  # this target's only: another run (ctest -j) may be reading its own
   mkdir -p "$s"
   case "$1" in
     scene)
