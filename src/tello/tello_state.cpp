@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "tubewatch/core/bad_input.hpp"
 #include "tubewatch/core/error.hpp"
 
 namespace tubewatch {
@@ -26,7 +27,7 @@ double parse_number(std::string_view key, std::string_view text) {
   const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
   if (ec != std::errc() || ptr != text.data() + text.size() || !std::isfinite(v)) {
     throw InputError({std::string(kSource), 0, std::string(key)},
-                     "not a finite number: '" + std::string(text) + "'");
+                     "not a finite number: " + quote_text(text));
   }
   return v;
 }
@@ -89,8 +90,7 @@ TelloState parse_tello_state(std::string_view datagram) {
         const std::size_t comma = rest.find(',');
         if ((k < 2) != (comma != std::string_view::npos)) {
           throw InputError({std::string(kSource), 0, "mpry"},
-                           "expected three comma-separated numbers: '" +
-                               std::string(trim(value)) + "'");
+                           "expected three comma-separated numbers: " + quote_text(trim(value)));
         }
         v[static_cast<std::size_t>(k)] = parse_number("mpry", rest.substr(0, comma));
         rest = k < 2 ? rest.substr(comma + 1) : std::string_view{};
@@ -105,7 +105,7 @@ TelloState parse_tello_state(std::string_view datagram) {
   }
   if (!any) {
     throw InputError({std::string(kSource), 0, ""},
-                     "no known Tello state field in '" + std::string(trim(datagram)) + "'");
+                     "no known Tello state field in " + quote_text(trim(datagram)));
   }
   return s;
 }

@@ -17,6 +17,8 @@
 #include "tubewatch/core/error.hpp"
 #include "tubewatch/io/flight_log_csv.hpp"
 #include "tubewatch/io/path_csv.hpp"
+#include "tubewatch/scene/scene_file.hpp"
+#include "tubewatch/tello/tello_state.hpp"
 
 namespace tubewatch {
 namespace {
@@ -275,6 +277,45 @@ TEST_F(BadPathCsv, RandomBytesAndLongFieldsAreQuotedShortAndEscaped) {
   const InputError h = error("\x01\x02,y,z\n");
   EXPECT_EQ(h.where().field, "header");
   EXPECT_NE(std::string(h.what()).find("got '\\x01\\x02,y,z'"), std::string::npos) << h.what();
+}
+
+// The YAML readers and the Tello state parser follow the same rule (found by the
+// fuzz targets' review): a key with control bytes, a 500-character value or a
+// 500-byte datagram give a short message with every byte escaped, and
+// InputError's own formatting escapes whatever a reader left raw.
+TEST(BadYamlAndTello, OffendingTextIsQuotedShortAndEscaped) {
+  const std::string arena = "arena: {min: [0, 0, 0], max: [4, 4, 2]}\nstart: [1, 1, 1]\ngoal: [3, 3, 1]\n";
+  const std::string cases[] = {
+      arena + "\"\\e[31mevil\\a\": 1\n",         // an unknown key with ESC and BEL
+      arena + "inflation: " + std::string(500, 'y') + "\n",  // a long bad number
+  };
+  for (const std::string& yaml : cases) {
+    try {
+      (void)parse_scene(yaml, "bad.yaml");
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      const std::string m = e.what();
+      EXPECT_TRUE(all_printable(m)) << m;
+      EXPECT_LT(m.size(), 300u) << m;
+    }
+  }
+  try {
+    (void)parse_tello_state(std::string(500, '\x07'));
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_TRUE(all_printable(e.what())) << e.what();
+    EXPECT_LT(std::string(e.what()).size(), 200u) << e.what();
+  }
+  try {
+    (void)parse_tello_state("pitch:" + std::string(300, 'z') + ";");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_LT(std::string(e.what()).size(), 200u) << e.what();
+  }
+  // The last guard: a raw byte put in a field or a message by any reader.
+  const InputError raw({"f.yaml", 3, std::string("k\x1b[2J")}, std::string("bad \x07 value \xff"));
+  EXPECT_TRUE(all_printable(raw.what())) << raw.what();
+  EXPECT_NE(std::string(raw.what()).find("\\x1b"), std::string::npos) << raw.what();
 }
 
 }  // namespace

@@ -36,7 +36,27 @@ class InputError : public Error {
     if (!w.file.empty()) s += w.file;
     if (w.line != 0) s += (s.empty() ? "line " : ":") + std::to_string(w.line);
     if (!w.field.empty()) s += (s.empty() ? "" : ": ") + w.field;
-    return s.empty() ? m : s + ": " + m;
+    return printable(s.empty() ? m : s + ": " + m);
+  }
+  // The last guard of issue 13's rule (core/bad_input.hpp): whatever a reader put
+  // in the field or the message (a key, a value, a file name), no raw byte reaches
+  // the operator's terminal: every byte outside printable ASCII but a line break
+  // becomes \xHH. (The readers also cut what they quote to 60 characters.)
+  static std::string printable(const std::string& text) {
+    static constexpr char kHex[] = "0123456789abcdef";
+    std::string out;
+    out.reserve(text.size());
+    for (const char ch : text) {
+      const auto c = static_cast<unsigned char>(ch);
+      if (c == '\n' || (c >= 0x20 && c < 0x7f)) {
+        out += ch;
+      } else {
+        out += "\\x";
+        out += kHex[c >> 4];
+        out += kHex[c & 15];
+      }
+    }
+    return out;
   }
   SourceLocation where_;
   std::string message_;

@@ -11,6 +11,7 @@
 #include <set>
 #include <string>
 
+#include "tubewatch/core/bad_input.hpp"
 #include "tubewatch/core/error.hpp"
 
 namespace tubewatch {
@@ -43,9 +44,9 @@ class YamlReader {
     try {
       v = n.as<double>();
     } catch (const YAML::Exception&) {
-      fail(n, field, "expected a number, got '" + n.Scalar() + "'");
+      fail(n, field, "expected a number, got " + quote_text(n.Scalar()));
     }
-    if (!std::isfinite(v)) fail(n, field, "not a finite number: '" + n.Scalar() + "'");
+    if (!std::isfinite(v)) fail(n, field, "not a finite number: " + quote_text(n.Scalar()));
     return v;
   }
 
@@ -62,7 +63,7 @@ class YamlReader {
       if (!allowed.count(key)) {
         std::string list;
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(kv.first, prefix + key, "unknown key (expected one of: " + list + ")");
+        fail(kv.first, prefix + escape_text(key), "unknown key (expected one of: " + list + ")");
       }
     }
   }
