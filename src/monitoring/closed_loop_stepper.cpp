@@ -470,8 +470,14 @@ TUBEWATCH_TARGET_AVX512F PositionBox ClosedLoopStepper::tick_monotone_evex(Branc
 // per-axis alpha, where tick_monotone_with does no rounding plain arithmetic).
 // Not inlined: the window is this function's whole body, so no arithmetic of
 // the caller can be scheduled inside it (upward_window.hpp).
-[[gnu::noinline, gnu::noclone]] PositionBox ClosedLoopStepper::tick_monotone_window(Branch& br,
-                                                                                 const Interval& dt) const {
+// (clang has no noclone: it does not clone functions across call sites.)
+#if defined(__clang__)
+#define TUBEWATCH_NOINLINE_NOCLONE [[gnu::noinline]]
+#else
+#define TUBEWATCH_NOINLINE_NOCLONE [[gnu::noinline, gnu::noclone]]
+#endif
+TUBEWATCH_NOINLINE_NOCLONE PositionBox ClosedLoopStepper::tick_monotone_window(Branch& br,
+                                                                            const Interval& dt) const {
   UpwardWindow ops;
   return tick_monotone_with(ops, br, dt);
 }

@@ -4,7 +4,9 @@
 // (root_bbox of an empty sub-tree, never read before buildIndex sets it) when
 // they are instantiated here: silenced for this file only.
 #pragma GCC diagnostic push
+#if !defined(__clang__)  // a GCC warning only (clang warns of an unknown group)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <nanoflann.hpp>
 
 #include <algorithm>
