@@ -64,6 +64,12 @@ constexpr std::pair<const char*, const char*> kNotOnline[] = {
     {"--compare-start", "a replay hypothesis of the open-loop log monitor, docs/paper-table.md"},
 };
 
+// --sensor-box when given, else the box the model was identified with (its file's
+// sensor_box), else --sensor-box's default.
+double sensor_box_for(const MonitorOptions& o, const UncertainModel& model) {
+  return !o.was_given("--sensor-box") && model.sensor_box_m ? *model.sensor_box_m : o.sensor_box;
+}
+
 bool closed_loop_set_is_zonotope(const std::string& name) {
   if (name == "box") return false;
   if (name == "zonotope") return true;
@@ -182,7 +188,7 @@ void run_online(const MonitorOptions& o) {
   const FlightLog log = drop_first_seconds(read_flight_log(o.log), o.skip);
   const Scene scene = o.scene.empty() ? u2is_scene() : load_scene(o.scene);
   const UncertainModel model = resolve_model(o.model);
-  if (!o.was_given("--sensor-box") && model.sensor_box_m) st.monitor.sensor_box_m = *model.sensor_box_m;
+  st.monitor.sensor_box_m = sensor_box_for(o, model);
   if (!o.path.empty()) st.closed_loop.path = read_path_csv(o.path);
   const OnlineReplayResult r = replay_online(log, scene, model, st);
 
@@ -275,7 +281,7 @@ void run_monitor(const MonitorOptions& o) {
   }
   st.horizons_s = parse_horizons(o.horizons);
   st.stride = o.stride;
-  st.sensor_box_m = !o.was_given("--sensor-box") && model.sensor_box_m ? *model.sensor_box_m : o.sensor_box;
+  st.sensor_box_m = sensor_box_for(o, model);
   st.warm_up_s = o.warm_up;
   if (o.inflation >= 0.0) st.inflation_m = o.inflation;
   st.reach_margin_m = o.reach_margin;

@@ -13,6 +13,7 @@
 #include "tubewatch/control/path_follower.hpp"
 #include "tubewatch/arithmetic/interval.hpp"
 #include "tubewatch/core/error.hpp"
+#include "tubewatch/core/yaml_reader.hpp"
 #include "tubewatch/geometry/box_distance.hpp"
 #include "tubewatch/io/model_file.hpp"
 #include "tubewatch/monitoring/online_monitor.hpp"
@@ -307,30 +308,13 @@ MissionResult run_mission(const Scene& scene, const UncertainModel& model, const
 
 namespace {
 
-// Strict YAML reading: unknown keys are errors (typos must not pass silently).
-struct Reader {
-  std::string file;
-  [[noreturn]] void fail(const YAML::Node& n, const std::string& field, const std::string& msg) const {
-    throw InputError({file, static_cast<std::size_t>(n.Mark().line + 1), field}, msg);
-  }
+// Strict YAML reading (core/yaml_reader.hpp, as the scene and model files):
+// unknown keys are errors (typos must not pass silently), numbers finite.
+struct Reader : YamlReader {
+  using YamlReader::YamlReader;
   void keys(const YAML::Node& map, const std::string& prefix, const std::set<std::string>& allowed) const {
     if (!map.IsMap()) fail(map, prefix, "expected a map");
-    for (const auto& kv : map) {
-      // A complex key (`? [a]: 1`): yaml-cpp's as<std::string>() would throw its own
-      // BadConversion, not an InputError (found by fuzz/fuzz_mission.cpp).
-      if (kv.first.IsSequence() || kv.first.IsMap()) fail(kv.first, prefix + "(key)", "a key must be a name");
-      const std::string k = kv.first.as<std::string>();
-      if (!allowed.count(k)) fail(kv.first, prefix + k, "unknown key");
-    }
-  }
-  double num(const YAML::Node& n, const std::string& field) const {
-    try {
-      const double v = n.as<double>();
-      if (!std::isfinite(v)) fail(n, field, "not a finite number");
-      return v;
-    } catch (const YAML::Exception&) {
-      fail(n, field, "expected a number");
-    }
+    check_keys(map, prefix, allowed);
   }
   // A whole number or a name: yaml-cpp's as<T>() throws its own BadConversion on
   // `seed: abc`, `iterations: [1]` or `scene: {a: 1}`; an InputError naming the
@@ -349,7 +333,7 @@ struct Reader {
   }
   Vec3 vec(const YAML::Node& n, const std::string& field) const {
     if (!n.IsSequence() || n.size() != 3) fail(n, field, "expected [x, y, z]");
-    return {num(n[0], field), num(n[1], field), num(n[2], field)};
+    return {number(n[0], field), number(n[1], field), number(n[2], field)};
   }
 };
 
@@ -382,35 +366,35 @@ MissionFile parse_mission_file(std::string_view yaml, const std::filesystem::pat
     const std::string m = rd.name(root["model"], "model");
     mf.model = model_preset(m) ? m : (dir / m).string();
   }
-  if (root["horizon"]) s.horizon_s = rd.num(root["horizon"], "horizon");
+  if (root["horizon"]) s.horizon_s = rd.number(root["horizon"], "horizon");
   if (root["seed"]) s.seed = rd.whole<std::uint64_t>(root["seed"], "seed");
-  if (root["max_duration"]) s.max_duration_s = rd.num(root["max_duration"], "max_duration");
-  if (root["hold"]) s.hold_s = rd.num(root["hold"], "hold");
-  if (root["plan_lookahead"]) s.plan_lookahead_s = rd.num(root["plan_lookahead"], "plan_lookahead");
-  if (root["sensor_box"]) s.sensor_box_m = rd.num(root["sensor_box"], "sensor_box");
+  if (root["max_duration"]) s.max_duration_s = rd.number(root["max_duration"], "max_duration");
+  if (root["hold"]) s.hold_s = rd.number(root["hold"], "hold");
+  if (root["plan_lookahead"]) s.plan_lookahead_s = rd.number(root["plan_lookahead"], "plan_lookahead");
+  if (root["sensor_box"]) s.sensor_box_m = rd.number(root["sensor_box"], "sensor_box");
   if (const YAML::Node n = root["replan"]) {
     rd.keys(n, "replan.", {"inflation_step", "inflation_limit", "max_replans", "cooldown"});
-    if (n["cooldown"]) s.replan_cooldown_s = rd.num(n["cooldown"], "replan.cooldown");
-    if (n["inflation_step"]) s.inflation_step_m = rd.num(n["inflation_step"], "replan.inflation_step");
-    if (n["inflation_limit"]) s.inflation_limit_m = rd.num(n["inflation_limit"], "replan.inflation_limit");
+    if (n["cooldown"]) s.replan_cooldown_s = rd.number(n["cooldown"], "replan.cooldown");
+    if (n["inflation_step"]) s.inflation_step_m = rd.number(n["inflation_step"], "replan.inflation_step");
+    if (n["inflation_limit"]) s.inflation_limit_m = rd.number(n["inflation_limit"], "replan.inflation_limit");
     if (n["max_replans"]) s.max_replans = rd.whole<std::size_t>(n["max_replans"], "replan.max_replans");
   }
   if (const YAML::Node n = root["planner"]) {
     rd.keys(n, "planner.", {"iterations", "step"});
     if (n["iterations"]) s.planner.max_iterations = rd.whole<std::size_t>(n["iterations"], "planner.iterations");
-    if (n["step"]) s.planner.step = rd.num(n["step"], "planner.step");
+    if (n["step"]) s.planner.step = rd.number(n["step"], "planner.step");
   }
   if (const YAML::Node n = root["wind"]) {
     rd.keys(n, "wind.", {"steady_max", "gust_max", "gust_rate_hz", "gust_duration_s"});
-    if (n["steady_max"]) s.sim.wind.steady_max = rd.num(n["steady_max"], "wind.steady_max");
-    if (n["gust_max"]) s.sim.wind.gust_max = rd.num(n["gust_max"], "wind.gust_max");
-    if (n["gust_rate_hz"]) s.sim.wind.gust_rate_hz = rd.num(n["gust_rate_hz"], "wind.gust_rate_hz");
-    if (n["gust_duration_s"]) s.sim.wind.gust_duration_s = rd.num(n["gust_duration_s"], "wind.gust_duration_s");
+    if (n["steady_max"]) s.sim.wind.steady_max = rd.number(n["steady_max"], "wind.steady_max");
+    if (n["gust_max"]) s.sim.wind.gust_max = rd.number(n["gust_max"], "wind.gust_max");
+    if (n["gust_rate_hz"]) s.sim.wind.gust_rate_hz = rd.number(n["gust_rate_hz"], "wind.gust_rate_hz");
+    if (n["gust_duration_s"]) s.sim.wind.gust_duration_s = rd.number(n["gust_duration_s"], "wind.gust_duration_s");
   }
   if (const YAML::Node n = root["mocap"]) {
     rd.keys(n, "mocap.", {"noise", "drop_probability"});
-    if (n["noise"]) s.sim.mocap.noise = rd.num(n["noise"], "mocap.noise");
-    if (n["drop_probability"]) s.sim.mocap.drop_probability = rd.num(n["drop_probability"], "mocap.drop_probability");
+    if (n["noise"]) s.sim.mocap.noise = rd.number(n["noise"], "mocap.noise");
+    if (n["drop_probability"]) s.sim.mocap.drop_probability = rd.number(n["drop_probability"], "mocap.drop_probability");
   }
   if (const YAML::Node n = root["gusts"]) {
     if (!n.IsSequence()) rd.fail(n, "gusts", "expected a list");
@@ -418,7 +402,7 @@ MissionFile parse_mission_file(std::string_view yaml, const std::filesystem::pat
       const std::string f = "gusts[" + std::to_string(i) + "].";
       rd.keys(n[i], f, {"t0", "t1", "velocity"});
       if (!n[i]["t0"] || !n[i]["t1"] || !n[i]["velocity"]) rd.fail(n[i], f, "t0, t1 and velocity are required");
-      s.gusts.push_back({rd.num(n[i]["t0"], f + "t0"), rd.num(n[i]["t1"], f + "t1"), rd.vec(n[i]["velocity"], f + "velocity")});
+      s.gusts.push_back({rd.number(n[i]["t0"], f + "t0"), rd.number(n[i]["t1"], f + "t1"), rd.vec(n[i]["velocity"], f + "velocity")});
     }
   }
   if (const YAML::Node n = root["first_path"]) {

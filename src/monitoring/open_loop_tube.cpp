@@ -136,24 +136,6 @@ std::size_t memo_slot(const double (&key)[4]) noexcept {
   return static_cast<std::size_t>(h % CoefficientMemo::kSize);
 }
 
-LagStepCoefficients compute_lag_step_coefficients(const Interval& dt, const Interval& tau) noexcept;
-
-}  // namespace
-
-LagStepCoefficients lag_step_coefficients(const Interval& dt, const Interval& tau) noexcept {
-  thread_local CoefficientMemo memo;
-  const double key[4] = {dt.lb(), dt.ub(), tau.lb(), tau.ub()};
-  CoefficientMemo::Entry& e = memo.entries[memo_slot(key)];
-  // Compared bit for bit (0 and -0, or NaN, simply miss).
-  if (e.used && std::memcmp(e.key, key, sizeof key) == 0) return e.value;
-  e.value = compute_lag_step_coefficients(dt, tau);
-  std::memcpy(e.key, key, sizeof key);
-  e.used = true;
-  return e.value;
-}
-
-namespace {
-
 LagStepCoefficients compute_lag_step_coefficients(const Interval& dt, const Interval& tau) noexcept {
   LagStepCoefficients c;
   // e = exp(-dt/tau): decreasing in dt, increasing in tau.
@@ -170,6 +152,19 @@ LagStepCoefficients compute_lag_step_coefficients(const Interval& dt, const Inte
 }
 
 }  // namespace
+
+LagStepCoefficients lag_step_coefficients(const Interval& dt, const Interval& tau) noexcept {
+  thread_local CoefficientMemo memo;
+  const double key[4] = {dt.lb(), dt.ub(), tau.lb(), tau.ub()};
+  CoefficientMemo::Entry& e = memo.entries[memo_slot(key)];
+  // Compared bit for bit (0 and -0, or NaN, simply miss).
+  if (e.used && std::memcmp(e.key, key, sizeof key) == 0) return e.value;
+  e.value = compute_lag_step_coefficients(dt, tau);
+  std::memcpy(e.key, key, sizeof key);
+  e.used = true;
+  return e.value;
+}
+
 
 Interval lag_axis_advance(const Interval& dt, const LagStepCoefficients& c, const Interval& ku, const Interval& tau,
                           const Interval& beta_v, Interval& w, Interval& v) noexcept {

@@ -163,6 +163,14 @@ void ZonotopeClosedLoop::join(Zono& into, const Zono& from) {
     *box += 0.5 * std::fabs(a - b) * (1.0 + kErr) + kErr * (std::fabs(a) + std::fabs(b)) + kTiny;
     a = m;
   };
+  // The mean of a and b into a, their half difference into d, both roundings'
+  // errors into the box (sound with slack: each is at most 2^-53 of |a| + |b|).
+  auto centre = [](double& a, double b, double* d, double* box) {
+    const double m = 0.5 * (a + b);
+    *d = 0.5 * (a - b);
+    *box += kErr * (std::fabs(a) + std::fabs(b) + std::fabs(*d)) + kTiny;
+    a = m;
+  };
   // A shared symbol s_g with coefficients A1_g, A2_g: its mean (A1_g + A2_g)/2 and
   // the half difference D_g = (A1_g - A2_g)/2 on a fresh symbol sigma_g = mu s_g
   // (whole, over every coordinate: the ring's entries keep their relation to w, so
@@ -198,26 +206,19 @@ void ZonotopeClosedLoop::join(Zono& into, const Zono& from) {
       }
       continue;
     }
-    // mean and half difference, each rounding's error (at most kErr of the operands) boxed
-    auto split = [](double& a, double b, double* d, double* box) {
-      const double m = 0.5 * (a + b);
-      *d = 0.5 * (a - b);
-      *box += kErr * (std::fabs(a) + std::fabs(b)) + kTiny;
-      a = m;
-    };
     diff_of.push_back(g);
     dgw.emplace_back();
     dgv.emplace_back();
     dgu.resize(dgu.size() + kRing * 3, 0.0);
     double* du_g = dgu.data() + (diff_of.size() - 1) * kRing * 3;
     for (std::size_t i = 0; i < 3; ++i) {
-      split(into.gw[i][g], from.gw[i][h], &dgw.back()[i], &bw[i]);
-      split(into.gv[i][g], from.gv[i][h], &dgv.back()[i], &bv[i]);
+      centre(into.gw[i][g], from.gw[i][h], &dgw.back()[i], &bw[i]);
+      centre(into.gv[i][g], from.gv[i][h], &dgv.back()[i], &bv[i]);
     }
     for (std::size_t e = e_first_; e < e_next_; ++e) {
       const std::size_t slot = e % kRing;
       for (std::size_t i = 0; i < 3; ++i) {
-        split(into.gu[(g * kRing + slot) * 3 + i], from.gu[(h * kRing + slot) * 3 + i], &du_g[slot * 3 + i],
+        centre(into.gu[(g * kRing + slot) * 3 + i], from.gu[(h * kRing + slot) * 3 + i], &du_g[slot * 3 + i],
               &bu[slot * 3 + i]);
       }
     }
@@ -232,12 +233,6 @@ void ZonotopeClosedLoop::join(Zono& into, const Zono& from) {
   // together: the two branches are one switch apart, a correlated difference).
   std::array<double, 3> dw{}, dv{};
   std::vector<double> du(kRing * 3, 0.0);
-  auto centre = [](double& a, double b, double* d, double* box) {
-    const double m = 0.5 * (a + b);
-    *d = 0.5 * (a - b);
-    *box += kErr * (std::fabs(a) + std::fabs(b) + std::fabs(*d)) + kTiny;
-    a = m;
-  };
   for (std::size_t i = 0; i < 3; ++i) {
     centre(into.w[i], from.w[i], &dw[i], &bw[i]);
     centre(into.v[i], from.v[i], &dv[i], &bv[i]);
@@ -643,7 +638,6 @@ PositionBox ZonotopeClosedLoop::tick(Branch& b, const Interval& dt, const std::v
     use_hull_if_tighter(agv[i], &acv[i], &dv[i]);
     use_hull_if_tighter(agw[i], &acw[i], &dw[i]);
   }
-  const Interval c0(c0_), s0(s0_);
   const Interval cp = cos(l.heading), sp = sin(l.heading);
   // The velocity over the tick and eta, by interval arithmetic over the parameter box.
   std::array<Interval, 3> Vj{}, RA{}, Vinf{};
