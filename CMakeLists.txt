@@ -94,17 +94,19 @@ tw_module(planning    DEPS scene LIBS nanoflann::nanoflann)
 tw_module(control     DEPS core)
 tw_module(io          DEPS scene control LIBS yaml-cpp nlohmann_json::nlohmann_json)
 tw_module(simulation  DEPS control scene io)
-tw_module(monitoring  DEPS integration scene control io simulation)
+tw_module(models      DEPS arithmetic geometry io LIBS yaml-cpp)
+tw_module(monitoring  DEPS integration scene control io simulation models)
+tw_module(identification DEPS monitoring simulation)
 tw_module(report      DEPS monitoring planning)
 tw_module(mission     DEPS monitoring planning simulation)
 tw_module(tello       DEPS core geometry LIBS Threads::Threads)
-tw_module(pipeline    DEPS report simulation)
+tw_module(pipeline    DEPS report simulation identification)
 
 add_library(tubewatch INTERFACE)
 target_link_libraries(tubewatch INTERFACE
   tubewatch_core tubewatch_arithmetic tubewatch_integration tubewatch_geometry
   tubewatch_scene tubewatch_planning tubewatch_control tubewatch_io
-  tubewatch_simulation tubewatch_monitoring tubewatch_report tubewatch_tello
+  tubewatch_simulation tubewatch_models tubewatch_monitoring tubewatch_identification tubewatch_report tubewatch_tello
   tubewatch_mission tubewatch_pipeline)
 add_library(tubewatch::tubewatch ALIAS tubewatch)
 

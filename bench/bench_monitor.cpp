@@ -10,7 +10,7 @@
 #include <filesystem>
 
 #include "tubewatch/io/flight_log_csv.hpp"
-#include "tubewatch/io/model_file.hpp"
+#include "tubewatch/models/model_file.hpp"
 #include "tubewatch/monitoring/closed_loop_stepper.hpp"
 #include "tubewatch/monitoring/monitor.hpp"
 #include "tubewatch/scene/default_scene.hpp"

@@ -21,7 +21,7 @@
 #include <time.h>
 
 #include "tubewatch/io/flight_log_csv.hpp"
-#include "tubewatch/io/model_file.hpp"
+#include "tubewatch/models/model_file.hpp"
 #include "tubewatch/monitoring/closed_loop_stepper.hpp"
 #include "tubewatch/monitoring/online_monitor.hpp"
 #include "tubewatch/scene/default_scene.hpp"

@@ -12,7 +12,7 @@
 #   fuzz_tello_state  Tello state text  parse_tello_state    tello/tello_state.hpp
 set(tw_fuzz_targets scene model mission flight_log path_csv tello_state)
 set(tw_fuzz_libs_scene tubewatch_scene)
-set(tw_fuzz_libs_model tubewatch_io tubewatch_monitoring)   # UncertainModel::validate
+set(tw_fuzz_libs_model tubewatch_io tubewatch_models)   # UncertainModel::validate
 set(tw_fuzz_libs_mission tubewatch_mission)
 set(tw_fuzz_libs_flight_log tubewatch_io)
 set(tw_fuzz_libs_path_csv tubewatch_io)

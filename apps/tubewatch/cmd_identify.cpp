@@ -16,9 +16,9 @@
 #include "command.hpp"
 #include "tubewatch/core/error.hpp"
 #include "tubewatch/io/flight_log_csv.hpp"
-#include "tubewatch/io/model_file.hpp"
-#include "tubewatch/monitoring/identify.hpp"
-#include "tubewatch/monitoring/identify_drone.hpp"
+#include "tubewatch/models/model_file.hpp"
+#include "tubewatch/identification/identify.hpp"
+#include "tubewatch/identification/identify_drone.hpp"
 
 namespace tubewatch::cli {
 namespace {

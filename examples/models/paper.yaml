@@ -1,4 +1,4 @@
-# tubewatch uncertain model (include/tubewatch/io/model_file.hpp)
+# tubewatch uncertain model (include/tubewatch/models/model_file.hpp)
 kind: affine            # w' = [alpha] u + [beta]
 name: "paper"
 parameters: per-sample

@@ -10,7 +10,7 @@
 # The small tau and wide beta_v are what the data allow this model class: the drone's
 # ~0.29 s command latency and its ~17 deg yaw offset are not in the model, so beta_v
 # absorbs them (docs/identification.md, "The lag model").
-# tubewatch uncertain model (include/tubewatch/io/model_file.hpp)
+# tubewatch uncertain model (include/tubewatch/models/model_file.hpp)
 kind: lag               # v' = ([k] u - v) / [tau] + [beta_v],  w' = v
 name: "tello-u2is-lag"
 parameters: per-sample

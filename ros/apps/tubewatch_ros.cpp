@@ -23,7 +23,7 @@
 
 #include "tubewatch/core/error.hpp"
 #include "tubewatch/io/flight_log_csv.hpp"
-#include "tubewatch/io/model_file.hpp"
+#include "tubewatch/models/model_file.hpp"
 #include "tubewatch/monitoring/monitor.hpp"
 #include "tubewatch/scene/default_scene.hpp"
 #include "tubewatch/scene/scene_file.hpp"
@@ -214,7 +214,7 @@ int main(int argc, char** argv) {
     const std::int64_t origin_ns = rep.time_origin_s * 1'000'000'000LL;
     std::vector<std::pair<std::int64_t, std::vector<PlainBox>>> shown;
     std::size_t boxes = 0, red = 0;
-    for (const Tube& tube : res.tubes) {
+    for (const MonitoredTube& tube : res.tubes) {
       auto marked = mark_tube(tube, scene, infl);
       for (const auto& b : marked) red += b.verdict == BoxVerdict::kCollisionPossible;
       boxes += marked.size();

@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "tubewatch/core/error.hpp"
-#include "tubewatch/monitoring/position_box.hpp"
+#include "tubewatch/models/position_box.hpp"
 
 namespace tubewatch::rosbridge {
 
@@ -16,7 +16,7 @@ NodeMode parse_node_mode(const std::string& name) {
   throw SettingError("node: mode must be 'control' or 'monitor', got '" + name + "'");
 }
 
-std::string verdict_line(double t, const Tube& tube, bool finished, bool have_command,
+std::string verdict_line(double t, const MonitoredTube& tube, bool finished, bool have_command,
                          const std::string& command_kind) {
   std::ostringstream o;
   o.precision(6);
@@ -36,7 +36,7 @@ std::string verdict_line(double t, const Tube& tube, bool finished, bool have_co
   o << " reach=" << (tube.reach_guaranteed ? "guaranteed" : (tube.reach_possible ? "possible" : "no"))
     << " wp=" << tube.waypoint_index;
   double width = largest_side(tube.start_box);
-  for (const TubeStep& s : tube.steps) width = std::max(width, largest_side(s.over_step));
+  for (const PositionStep& s : tube.steps) width = std::max(width, largest_side(s.over_step));
   o << " width=" << width << " command=" << command_kind;
   return o.str();
 }

@@ -2,7 +2,7 @@
 #include "tubewatch_ros/node_facade.hpp"
 
 #include "tubewatch/core/error.hpp"
-#include "tubewatch/io/model_file.hpp"
+#include "tubewatch/models/model_file.hpp"
 #include "tubewatch/io/path_csv.hpp"
 #include "tubewatch/planning/planner.hpp"
 #include "tubewatch/scene/default_scene.hpp"

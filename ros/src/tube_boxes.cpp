@@ -1,7 +1,7 @@
 // Tubes and scenes as plain coloured boxes (see tube_boxes.hpp).
 #include "tubewatch_ros/tube_boxes.hpp"
 
-#include "tubewatch/monitoring/position_box.hpp"
+#include "tubewatch/models/position_box.hpp"
 
 namespace tubewatch::rosbridge {
 namespace {
@@ -12,9 +12,9 @@ PlainBox plain_box(const PositionBox& b, BoxVerdict v) {
 
 }  // namespace
 
-std::vector<PlainBox> mark_tube(const Tube& tube, const Scene& scene, double inflation_m) {
+std::vector<PlainBox> mark_tube(const MonitoredTube& tube, const Scene& scene, double inflation_m) {
   std::vector<PositionBox> boxes;
-  for (const TubeStep& s : tube.steps) boxes.push_back(s.over_step);
+  for (const PositionStep& s : tube.steps) boxes.push_back(s.over_step);
   if (boxes.empty()) boxes.push_back(tube.start_box);
   std::vector<PositionBox> obstacles;
   for (const Obstacle& o : scene.obstacles) {

@@ -5,8 +5,8 @@
 #include <cmath>
 
 #include "tubewatch/core/error.hpp"
-#include "tubewatch/monitoring/open_loop_tube.hpp"
-#include "tubewatch/monitoring/position_box.hpp"
+#include "tubewatch/models/model_flow.hpp"
+#include "tubewatch/models/position_box.hpp"
 
 namespace tubewatch::rosbridge {
 namespace {
@@ -38,8 +38,8 @@ HeldCommandPredictor::HeldCommandPredictor(UncertainModel model, const Scene& sc
   settings_.validate();
 }
 
-Tube HeldCommandPredictor::predict(const PredictionRequest& r) {
-  Tube tube;
+MonitoredTube HeldCommandPredictor::predict(const PredictionRequest& r) {
+  MonitoredTube tube;
   tube.t_start = r.t;
   tube.start_box = box_around(r.position, settings_.sensor_box_m);
   tube.waypoint = r.waypoint;

@@ -9,7 +9,7 @@
 
 #include "tubewatch/control/path_follower.hpp"
 #include "tubewatch/core/error.hpp"
-#include "tubewatch/monitoring/position_box.hpp"
+#include "tubewatch/models/position_box.hpp"
 #include "tubewatch_ros/node_core.hpp"
 #include "tubewatch_ros/node_facade.hpp"
 
@@ -79,13 +79,13 @@ TEST(NodeCore, TubeEnclosesSampledTrajectoriesUnderTheHeldCommand) {
     r.position = {sym(rng), sym(rng), 1 + 0.5 * sym(rng)};
     r.command = {0.8 * sym(rng), 0.8 * sym(rng), 0.8 * sym(rng)};
     r.waypoint = {2, 0, 1};
-    const Tube tube = pred->predict(r);
+    const MonitoredTube tube = pred->predict(r);
     ASSERT_FALSE(tube.steps.empty());
     for (int s = 0; s < 50; ++s) {
       // A start inside the sensor box and parameters drawn per step from the paper
       // model (alpha = ([0,1], [-0.4,0.4], [-0.4,0.4]), beta = ([-0.1,0.1], [-0.1,0.1], [0,0.1])).
       Vec3 w = r.position + Vec3{0.01 * sym(rng), 0.01 * sym(rng), 0.01 * sym(rng)};
-      for (const TubeStep& st : tube.steps) {
+      for (const PositionStep& st : tube.steps) {
         const double dt = st.t1 - st.t0;
         const Vec3 v{unit(rng) * r.command.x + 0.1 * sym(rng), 0.4 * sym(rng) * r.command.y + 0.1 * sym(rng),
                      0.4 * sym(rng) * r.command.z + 0.1 * unit(rng)};

@@ -15,7 +15,7 @@
 #include "tubewatch/core/error.hpp"
 #include "tubewatch/core/yaml_reader.hpp"
 #include "tubewatch/geometry/box_distance.hpp"
-#include "tubewatch/io/model_file.hpp"
+#include "tubewatch/models/model_file.hpp"
 #include "tubewatch/monitoring/online_monitor.hpp"
 #include "tubewatch/planning/path_postprocess.hpp"
 #include "tubewatch/scene/scene_checker.hpp"

@@ -24,6 +24,7 @@
 #include <type_traits>
 
 #include "tubewatch/core/error.hpp"
+#include "tubewatch/models/acting_commands.hpp"
 #include "tubewatch/arithmetic/branchless_rounding.hpp"
 #include "tubewatch/arithmetic/embedded_rounding.hpp"
 #include "tubewatch/arithmetic/upward_window.hpp"

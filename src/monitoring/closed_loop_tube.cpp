@@ -10,7 +10,9 @@
 #include "tubewatch/core/error.hpp"
 #include "tubewatch/monitoring/closed_loop_stepper.hpp"
 #include "tubewatch/monitoring/obstacle_sets.hpp"
-#include "tubewatch/monitoring/open_loop_tube.hpp"
+#include "tubewatch/models/model_flow.hpp"
+#include "tubewatch/models/acting_commands.hpp"
+#include "tubewatch/models/velocity_contractor.hpp"
 #include "tubewatch/monitoring/tube_windows.hpp"
 
 namespace tubewatch {
@@ -86,11 +88,11 @@ PiState<Interval> integral_before(const FlightLog& log, std::size_t s) {
 // serves every tube, so that no tube allocates its branches).
 // `acting`: the log's acting commands for a delayed lag model (acting_commands), else empty;
 // `sent`: scratch for the commands sent before the tube.
-Tube closed_loop_tube(const FlightLog& log, const ObstacleSets& obstacles, const UncertainModel& model,
+MonitoredTube closed_loop_tube(const FlightLog& log, const ObstacleSets& obstacles, const UncertainModel& model,
                       const MonitorSettings& st, const Route& route, ClosedLoopStepper& stepper,
                       const std::vector<PositionBox>& measured, const std::vector<IntervalVector3>& acting,
                       std::vector<SentCommand>& sent, std::size_t s, double h) {
-  Tube tube;
+  MonitoredTube tube;
   tube.start_sample = s;
   tube.end_sample = tube_end(log, s, h, st.variant, &tube.truncated);
   tube.t_start = log.samples[s].t;
@@ -171,7 +173,7 @@ Tube closed_loop_tube(const FlightLog& log, const ObstacleSets& obstacles, const
 
 }  // namespace
 
-std::vector<Tube> closed_loop_tubes(const FlightLog& log, const ObstacleSets& obstacles, const UncertainModel& model,
+std::vector<MonitoredTube> closed_loop_tubes(const FlightLog& log, const ObstacleSets& obstacles, const UncertainModel& model,
                                     const MonitorSettings& settings, double horizon_s) {
   const Route route = closed_loop_route(log, settings);
   validate(route.pi);
@@ -186,7 +188,7 @@ std::vector<Tube> closed_loop_tubes(const FlightLog& log, const ObstacleSets& ob
   std::vector<IntervalVector3> acting;
   if (model.is_lag() && model.lag().delayed()) acting = acting_commands(log, model.lag());
   std::vector<SentCommand> sent;
-  std::vector<Tube> tubes;
+  std::vector<MonitoredTube> tubes;
   tubes.reserve(starts.size());
   for (const std::size_t s : starts) {
     tubes.push_back(closed_loop_tube(log, obstacles, model, settings, route, stepper, measured, acting, sent, s,

@@ -9,7 +9,9 @@
 #include "tubewatch/core/error.hpp"
 #include "tubewatch/monitoring/closed_loop_tube.hpp"
 #include "tubewatch/monitoring/obstacle_sets.hpp"
-#include "tubewatch/monitoring/open_loop_tube.hpp"
+#include "tubewatch/models/model_flow.hpp"
+#include "tubewatch/models/acting_commands.hpp"
+#include "tubewatch/models/velocity_contractor.hpp"
 #include "tubewatch/monitoring/tube_windows.hpp"
 #include "tubewatch/monitoring/validated_propagator.hpp"
 
@@ -71,10 +73,10 @@ double warm_up_for(const UncertainModel& model) noexcept {
   return 0.0;
 }
 
-Scores score(const std::vector<Tube>& tubes) {
+Scores score(const std::vector<MonitoredTube>& tubes) {
   Scores s;
   double width_sum = 0.0;
-  for (const Tube& t : tubes) {
+  for (const MonitoredTube& t : tubes) {
     for (const Comparison& c : t.comparisons) {
       ++s.comparisons;
       if (c.meets) ++s.intersections;
@@ -112,11 +114,11 @@ std::array<double, 3> command_of(const FlightLog& log, std::size_t k, int offset
 // A tube whose start box comes from measurement `box_sample` and whose steps run
 // from sample s to sample e (box_sample == s except in the authors' loop).
 // `acting`: the log's acting commands for a delayed lag model (acting_commands), else empty.
-Tube open_loop_tube(const FlightLog& log, const ObstacleSets& obstacles,
+MonitoredTube open_loop_tube(const FlightLog& log, const ObstacleSets& obstacles,
                     const UncertainModel& model, const MonitorSettings& st,
                     const std::vector<IntervalVector3>& acting, std::size_t box_sample,
                     std::size_t s, std::size_t e, bool truncated) {
-  Tube tube;
+  MonitoredTube tube;
   const std::size_t n = log.samples.size();
   tube.start_sample = s;
   tube.end_sample = e;
@@ -234,7 +236,7 @@ HorizonResult monitor_horizon(const FlightLog& log, const Scene& scene, const Un
   }
 
   r.scores = score(r.tubes);
-  for (const Tube& t : r.tubes) {
+  for (const MonitoredTube& t : r.tubes) {
     if (t.collision.possible) {
       r.collision = true;
       if (t.collision.first_t < r.first_collision_t) {

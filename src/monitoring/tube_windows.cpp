@@ -1,4 +1,4 @@
-// Tube windows along a log (tube_windows.hpp).
+// MonitoredTube windows along a log (tube_windows.hpp).
 #include "tubewatch/monitoring/tube_windows.hpp"
 
 #include <algorithm>

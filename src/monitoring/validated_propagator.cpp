@@ -1,8 +1,5 @@
 // Open-loop tubes by the validated integrator (the construction and its
 // soundness are in validated_propagator.hpp).
-//
-// This file must not include monitor.hpp: the monitor and the integration layer
-// both define a `TubeStep` and a `Tube` in namespace tubewatch.
 #include "tubewatch/monitoring/validated_propagator.hpp"
 
 #include <algorithm>

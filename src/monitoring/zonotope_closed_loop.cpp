@@ -11,7 +11,7 @@
 #include "tubewatch/arithmetic/interval_elementary.hpp"
 #include "tubewatch/core/error.hpp"
 #include "tubewatch/monitoring/closed_loop_stepper.hpp"
-#include "tubewatch/monitoring/open_loop_tube.hpp"
+#include "tubewatch/models/model_flow.hpp"
 
 namespace tubewatch {
 namespace {

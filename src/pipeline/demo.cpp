@@ -4,8 +4,8 @@
 
 #include "tubewatch/core/error.hpp"
 #include "tubewatch/io/flight_log_csv.hpp"
-#include "tubewatch/io/model_file.hpp"
-#include "tubewatch/monitoring/uncertain_model.hpp"
+#include "tubewatch/models/model_file.hpp"
+#include "tubewatch/models/uncertain_model.hpp"
 #include "tubewatch/report/monitor_report.hpp"
 #include "tubewatch/scene/default_scene.hpp"
 

@@ -4,7 +4,7 @@
 #include <sstream>
 
 #include "tubewatch/monitoring/paper_reference.hpp"
-#include "tubewatch/monitoring/position_box.hpp"
+#include "tubewatch/models/position_box.hpp"
 #include "tubewatch/report/svg_canvas.hpp"
 
 namespace tubewatch {
@@ -26,7 +26,7 @@ AlignedBox to_aligned(const PositionBox& b) {
 std::vector<FigureBox> tube_figure_boxes(const HorizonResult& h, const Scene& scene, double inflation_m,
                                          std::size_t max_boxes) {
   std::size_t total = 0;
-  for (const Tube& t : h.tubes) total += std::max<std::size_t>(t.steps.size(), 1);
+  for (const MonitoredTube& t : h.tubes) total += std::max<std::size_t>(t.steps.size(), 1);
   const std::size_t every = (max_boxes > 0 && total > max_boxes) ? (total + max_boxes - 1) / max_boxes : 1;
   std::vector<PositionBox> obstacles;
   for (const Obstacle& o : scene.obstacles) obstacles.push_back(to_position_box(o.box.inflated(inflation_m)));
@@ -39,7 +39,7 @@ std::vector<FigureBox> tube_figure_boxes(const HorizonResult& h, const Scene& sc
   };
   std::vector<FigureBox> out;
   std::size_t n = 0;
-  for (const Tube& t : h.tubes) {
+  for (const MonitoredTube& t : h.tubes) {
     if (t.steps.empty()) {
       if (n++ % every == 0) out.push_back({to_aligned(t.start_box), verdict(t.start_box)});
       continue;

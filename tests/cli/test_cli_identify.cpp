@@ -12,8 +12,8 @@
 
 #include "support/shared_data.hpp"
 #include "tubewatch/io/flight_log_csv.hpp"
-#include "tubewatch/io/model_file.hpp"
-#include "tubewatch/monitoring/identify.hpp"
+#include "tubewatch/models/model_file.hpp"
+#include "tubewatch/identification/identify.hpp"
 
 namespace tubewatch {
 namespace {

@@ -12,7 +12,7 @@
 #include "support/cli_runner.hpp"
 #include "support/shared_data.hpp"
 #include "tubewatch/io/flight_log_csv.hpp"
-#include "tubewatch/io/model_file.hpp"
+#include "tubewatch/models/model_file.hpp"
 #include "tubewatch/monitoring/online_replay.hpp"
 #include "tubewatch/scene/scene_file.hpp"
 

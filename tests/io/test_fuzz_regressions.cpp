@@ -16,7 +16,7 @@
 
 #include "tubewatch/core/error.hpp"
 #include "tubewatch/io/flight_log_csv.hpp"
-#include "tubewatch/io/model_file.hpp"
+#include "tubewatch/models/model_file.hpp"
 #include "tubewatch/io/path_csv.hpp"
 #include "tubewatch/mission/mission.hpp"
 #include "tubewatch/scene/scene_file.hpp"

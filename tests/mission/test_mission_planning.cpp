@@ -9,7 +9,7 @@
 #include <random>
 
 #include "tubewatch/core/error.hpp"
-#include "tubewatch/io/model_file.hpp"
+#include "tubewatch/models/model_file.hpp"
 #include "tubewatch/mission/mission.hpp"
 #include "tubewatch/planning/rrt_star.hpp"
 #include "tubewatch/scene/scene_checker.hpp"

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "tubewatch/core/error.hpp"
-#include "tubewatch/io/model_file.hpp"
+#include "tubewatch/models/model_file.hpp"
 #include "tubewatch/mission/mission.hpp"
 #include "tubewatch/scene/default_scene.hpp"
 #include "tubewatch/scene/scene_file.hpp"

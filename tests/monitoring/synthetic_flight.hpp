@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "tubewatch/io/flight_log.hpp"
-#include "tubewatch/monitoring/uncertain_model.hpp"
+#include "tubewatch/models/uncertain_model.hpp"
 
 namespace tubewatch::test {
 

@@ -22,10 +22,11 @@
 #include "tubewatch/monitoring/closed_loop_stepper.hpp"
 #include "tubewatch/monitoring/monitor.hpp"
 #include "tubewatch/monitoring/obstacle_sets.hpp"
-#include "tubewatch/monitoring/open_loop_tube.hpp"
-#include "tubewatch/monitoring/position_box.hpp"
+#include "tubewatch/models/model_flow.hpp"
+#include "tubewatch/models/velocity_contractor.hpp"
+#include "tubewatch/models/position_box.hpp"
 #include "tubewatch/monitoring/tube_windows.hpp"
-#include "tubewatch/monitoring/uncertain_model.hpp"
+#include "tubewatch/models/uncertain_model.hpp"
 
 namespace tubewatch::test::reference {
 
@@ -227,9 +228,9 @@ inline PiState<Interval> integral_before(const FlightLog& log, std::size_t s) {
 }
 
 /// The pre-change closed_loop_tube (one tube from sample s).
-inline Tube closed_loop_tube(const FlightLog& log, const ObstacleSets& obstacles, const UncertainModel& model,
+inline MonitoredTube closed_loop_tube(const FlightLog& log, const ObstacleSets& obstacles, const UncertainModel& model,
                              const MonitorSettings& st, const ClosedLoopRoute& route, std::size_t s, double h) {
-  Tube tube;
+  MonitoredTube tube;
   tube.start_sample = s;
   tube.end_sample = tube_end(log, s, h, st.variant, &tube.truncated);
   tube.t_start = log.samples[s].t;
@@ -284,12 +285,12 @@ inline Tube closed_loop_tube(const FlightLog& log, const ObstacleSets& obstacles
 }
 
 /// The pre-change closed_loop_tubes: every closed-loop tube of one horizon.
-inline std::vector<Tube> closed_loop_tubes(const FlightLog& log, const ObstacleSets& obstacles,
+inline std::vector<MonitoredTube> closed_loop_tubes(const FlightLog& log, const ObstacleSets& obstacles,
                                            const UncertainModel& model, const MonitorSettings& settings,
                                            double horizon_s) {
   const ClosedLoopRoute route = closed_loop_route(log, settings);
   validate(route.pi);
-  std::vector<Tube> tubes;
+  std::vector<MonitoredTube> tubes;
   for (const std::size_t s : tube_starts(log, horizon_s, settings)) {
     tubes.push_back(closed_loop_tube(log, obstacles, model, settings, route, s, horizon_s));
   }

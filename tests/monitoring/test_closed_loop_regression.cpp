@@ -26,7 +26,7 @@
 #include "synthetic_flight.hpp"
 #include "test_closed_loop_reference.hpp"
 #include "tubewatch/io/flight_log_csv.hpp"
-#include "tubewatch/io/model_file.hpp"
+#include "tubewatch/models/model_file.hpp"
 #include "tubewatch/arithmetic/branchless_rounding.hpp"
 #include "tubewatch/monitoring/closed_loop_stepper.hpp"
 #include "tubewatch/monitoring/closed_loop_tube.hpp"
@@ -48,13 +48,13 @@ std::string show(const PositionBox& b) {
 }
 
 // The first difference between two lists of tubes, or "" when they are the same.
-std::string first_difference(const std::vector<Tube>& fast, const std::vector<Tube>& ref) {
+std::string first_difference(const std::vector<MonitoredTube>& fast, const std::vector<MonitoredTube>& ref) {
   if (fast.size() != ref.size()) {
     return "tube count " + std::to_string(fast.size()) + " vs " + std::to_string(ref.size());
   }
   for (std::size_t k = 0; k < fast.size(); ++k) {
-    const Tube& a = fast[k];
-    const Tube& b = ref[k];
+    const MonitoredTube& a = fast[k];
+    const MonitoredTube& b = ref[k];
     const std::string at = "tube " + std::to_string(k) + " (start " + std::to_string(b.start_sample) + "): ";
     if (a.start_sample != b.start_sample || a.end_sample != b.end_sample || a.t_start != b.t_start ||
         a.t_end != b.t_end || a.truncated != b.truncated) {
@@ -63,8 +63,8 @@ std::string first_difference(const std::vector<Tube>& fast, const std::vector<Tu
     if (!same(a.start_box, b.start_box)) return at + "start box";
     if (a.steps.size() != b.steps.size()) return at + "step count";
     for (std::size_t i = 0; i < a.steps.size(); ++i) {
-      const TubeStep& x = a.steps[i];
-      const TubeStep& y = b.steps[i];
+      const PositionStep& x = a.steps[i];
+      const PositionStep& y = b.steps[i];
       if (x.t0 != y.t0 || x.t1 != y.t1) return at + "step " + std::to_string(i) + " times";
       if (!same(x.at_end, y.at_end)) {
         return at + "step " + std::to_string(i) + " at_end " + show(x.at_end) + "vs " + show(y.at_end);
@@ -105,11 +105,11 @@ struct Coverage {
 Coverage compare_monitors(const FlightLog& log, const Scene& scene, const UncertainModel& model,
                           const MonitorSettings& st, double horizon, const std::string& label) {
   const ObstacleSets obstacles(scene, st.inflation_m.value_or(scene.inflation));
-  const std::vector<Tube> fast = closed_loop_tubes(log, obstacles, model, st, horizon);
-  const std::vector<Tube> ref = test::reference::closed_loop_tubes(log, obstacles, model, st, horizon);
+  const std::vector<MonitoredTube> fast = closed_loop_tubes(log, obstacles, model, st, horizon);
+  const std::vector<MonitoredTube> ref = test::reference::closed_loop_tubes(log, obstacles, model, st, horizon);
   EXPECT_EQ(first_difference(fast, ref), "") << label;
   Coverage c;
-  for (const Tube& t : ref) {
+  for (const MonitoredTube& t : ref) {
     ++c.tubes;
     c.comparisons += t.comparisons.size();
     if (t.collision.possible) ++c.collisions;

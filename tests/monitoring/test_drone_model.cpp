@@ -16,13 +16,13 @@
 #include "tubewatch/io/flight_log_csv.hpp"
 #include "tubewatch/monitoring/online_replay.hpp"
 #include "tubewatch/scene/scene_file.hpp"
-#include "tubewatch/io/model_file.hpp"
+#include "tubewatch/models/model_file.hpp"
 #include "tubewatch/monitoring/closed_loop_stepper.hpp"
-#include "tubewatch/monitoring/delay_line.hpp"
-#include "tubewatch/monitoring/identify_drone.hpp"
+#include "tubewatch/models/delay_line.hpp"
+#include "tubewatch/identification/identify_drone.hpp"
 #include "tubewatch/monitoring/monitor.hpp"
 #include "tubewatch/monitoring/online_monitor.hpp"
-#include "tubewatch/monitoring/open_loop_tube.hpp"
+#include "tubewatch/models/acting_commands.hpp"
 
 namespace tubewatch {
 namespace {
@@ -167,9 +167,9 @@ Scene open_scene() {
 // Every tube box (at the sample times) contains the truth; returns the count checked.
 std::size_t check_truth_inside(const HorizonResult& r, const TrueFlight& f, double slack) {
   std::size_t checked = 0;
-  for (const Tube& tube : r.tubes) {
+  for (const MonitoredTube& tube : r.tubes) {
     std::size_t k = tube.start_sample;
-    for (const TubeStep& st : tube.steps) {
+    for (const PositionStep& st : tube.steps) {
       while (k < f.log.samples.size() && f.log.samples[k].t < st.t1) ++k;
       if (k >= f.log.samples.size() || f.log.samples[k].t != st.t1) continue;
       for (std::size_t i = 0; i < 3; ++i) {

@@ -51,7 +51,7 @@ TEST(Monitor, RestartChainCoversEveryMeasurementOnce) {
   EXPECT_EQ(r.scores.comparisons, 250u);
   // Every measurement after the first is compared exactly once, in time order.
   std::size_t expect = 1;
-  for (const Tube& t : r.tubes) {
+  for (const MonitoredTube& t : r.tubes) {
     for (const Comparison& c : t.comparisons) EXPECT_EQ(c.sample, expect++);
   }
 }
@@ -84,7 +84,7 @@ TEST(Monitor, ScoresCountMeetsAndInclusions) {
   // Sharpness: the box at the end of a 1 s tube along x is 0 + 1 * (1 + 0.2) wide
   // (alpha_x u + beta_x in [-0.1, 1.1]); y grows by 0.2 m/s, z by 0.1 m/s.
   EXPECT_NEAR(r.scores.max_width_m, 1.2, 0.02);
-  for (const Tube& t : r.tubes) {
+  for (const MonitoredTube& t : r.tubes) {
     for (const Comparison& c : t.comparisons) EXPECT_LE(c.box_width_m, r.scores.max_width_m);
   }
 }

@@ -63,7 +63,7 @@ Count check_flights(const UncertainModel& m, std::size_t flights, std::size_t sa
     st.sensor_box_m = r;
     st.stride = 1;
     const HorizonResult h = monitor_horizon(fl.log, scene, m, st, horizon);
-    for (const Tube& t : h.tubes) {
+    for (const MonitoredTube& t : h.tubes) {
       ++c.tubes;
       bool escaped = false;
       for (std::size_t k = 0; k < t.steps.size(); ++k) {
@@ -155,7 +155,7 @@ Count check_closed_loop(const UncertainModel& m, double ki, std::size_t flights,
     st.closed_loop.control_rate_hz = 0.0;
     if (fl.log.samples.size() < 3) continue;
     const HorizonResult h = monitor_horizon(fl.log, scene, m, st, horizon);
-    for (const Tube& t : h.tubes) {
+    for (const MonitoredTube& t : h.tubes) {
       ++c.tubes;
       bool escaped = false;
       for (std::size_t k = 0; k < t.steps.size(); ++k) {

@@ -11,7 +11,7 @@
 
 #include "tubewatch/control/path_follower.hpp"
 #include "tubewatch/monitoring/online_monitor.hpp"
-#include "tubewatch/monitoring/uncertain_model.hpp"
+#include "tubewatch/models/uncertain_model.hpp"
 #include "tubewatch/scene/scene.hpp"
 
 namespace tubewatch::test {

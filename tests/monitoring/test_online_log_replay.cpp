@@ -19,7 +19,7 @@
 #include "test_online_flight.hpp"
 #include "tubewatch/core/error.hpp"
 #include "tubewatch/io/flight_log_csv.hpp"
-#include "tubewatch/io/model_file.hpp"
+#include "tubewatch/models/model_file.hpp"
 #include "tubewatch/monitoring/online_replay.hpp"
 #include "tubewatch/scene/scene_file.hpp"
 

@@ -9,7 +9,7 @@
 #include "support/shared_data.hpp"
 #include "test_online_flight.hpp"
 #include "tubewatch/io/flight_log_csv.hpp"
-#include "tubewatch/io/model_file.hpp"
+#include "tubewatch/models/model_file.hpp"
 #include "tubewatch/scene/default_scene.hpp"
 
 // Counting allocator for the no-allocation test (counts only while armed).

@@ -16,8 +16,8 @@
 
 #include "support/shared_data.hpp"
 #include "tubewatch/io/flight_log_csv.hpp"
-#include "tubewatch/io/model_file.hpp"
-#include "tubewatch/monitoring/identify.hpp"
+#include "tubewatch/models/model_file.hpp"
+#include "tubewatch/identification/identify.hpp"
 #include "tubewatch/monitoring/online_monitor.hpp"
 #include "tubewatch/monitoring/online_replay.hpp"
 #include "tubewatch/scene/default_scene.hpp"

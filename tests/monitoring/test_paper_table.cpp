@@ -7,7 +7,7 @@
 
 #include "support/shared_data.hpp"
 #include "tubewatch/io/flight_log_csv.hpp"
-#include "tubewatch/io/model_file.hpp"
+#include "tubewatch/models/model_file.hpp"
 #include "tubewatch/monitoring/monitor.hpp"
 #include "tubewatch/monitoring/paper_reference.hpp"
 #include "tubewatch/scene/default_scene.hpp"

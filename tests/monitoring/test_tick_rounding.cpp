@@ -71,7 +71,7 @@ TEST(TickRounding, EveryPathGivesTheSameTubesOnASimulatedFlight) {
   st.closed_loop.reach_margin = pi.reach_margin;
   st.closed_loop.final_margin = pi.final_margin;
   const ObstacleSets obstacles(scene, scene.inflation);
-  std::vector<std::vector<Tube>> runs;
+  std::vector<std::vector<MonitoredTube>> runs;
   for (TickRounding r : {TickRounding::kBranchless, TickRounding::kUpwardWindow, TickRounding::kEmbedded}) {
     set_tick_rounding(r);
     runs.push_back(closed_loop_tubes(log, obstacles, paper_model(), st, 1.0));

@@ -22,7 +22,7 @@
 #include "tubewatch/core/error.hpp"
 #include "tubewatch/io/flight_log_csv.hpp"
 #include "tubewatch/monitoring/monitor.hpp"
-#include "tubewatch/monitoring/open_loop_tube.hpp"
+#include "tubewatch/models/model_flow.hpp"
 #include "tubewatch/monitoring/validated_propagator.hpp"
 #include "tubewatch/scene/default_scene.hpp"
 

@@ -10,7 +10,7 @@
 #include "tubewatch/core/error.hpp"
 #include "tubewatch/io/flight_log_csv.hpp"
 #include "tubewatch/monitoring/monitor.hpp"
-#include "tubewatch/monitoring/uncertain_model.hpp"
+#include "tubewatch/models/uncertain_model.hpp"
 #include "tubewatch/report/html_report.hpp"
 #include "tubewatch/report/monitor_report.hpp"
 #include "tubewatch/scene/default_scene.hpp"
@@ -141,7 +141,7 @@ TEST(MonitorReport, PaperRunGivesOneBoxPerStepAndThePaperColumns) {
   ASSERT_EQ(in.tube_sets.size(), 2u);
   for (std::size_t k = 0; k < 2; ++k) {
     std::size_t steps = 0;
-    for (const Tube& t : r.horizons[k].tubes) steps += t.steps.size();
+    for (const MonitoredTube& t : r.horizons[k].tubes) steps += t.steps.size();
     EXPECT_EQ(in.tube_sets[k].boxes.size(), steps);  // one box per step, none dropped
     EXPECT_EQ(in.scores[k].c_sub, r.horizons[k].scores.c_sub);
     EXPECT_EQ(in.scores[k].collision, r.horizons[k].collision);

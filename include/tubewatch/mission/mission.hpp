@@ -40,7 +40,7 @@
 
 #include "tubewatch/control/pi_settings.hpp"
 #include "tubewatch/mission/simulated_drone.hpp"
-#include "tubewatch/monitoring/uncertain_model.hpp"
+#include "tubewatch/models/uncertain_model.hpp"
 #include "tubewatch/planning/planner.hpp"
 #include "tubewatch/scene/scene.hpp"
 #include "tubewatch/simulation/flight_simulator.hpp"

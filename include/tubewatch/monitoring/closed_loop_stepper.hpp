@@ -54,12 +54,12 @@
 #include "tubewatch/control/pi_settings.hpp"
 #include "tubewatch/control/waypoint_tracker.hpp"
 #include "tubewatch/geometry/vec3.hpp"
-#include "tubewatch/monitoring/delay_line.hpp"
+#include "tubewatch/models/delay_line.hpp"
 #include "tubewatch/io/flight_log.hpp"
 #include "tubewatch/monitoring/monitor.hpp"
-#include "tubewatch/monitoring/open_loop_tube.hpp"
-#include "tubewatch/monitoring/position_box.hpp"
-#include "tubewatch/monitoring/uncertain_model.hpp"
+#include "tubewatch/models/model_flow.hpp"
+#include "tubewatch/models/position_box.hpp"
+#include "tubewatch/models/uncertain_model.hpp"
 #include "tubewatch/monitoring/zonotope_closed_loop.hpp"
 
 // GCC function multi-versioning exists for x86-64 only; elsewhere one build.

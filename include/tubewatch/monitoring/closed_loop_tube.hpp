@@ -19,7 +19,7 @@
 // matrix) are evaluated over the whole box. Parameters may change at every
 // tick (kPerSample), which also encloses kConstant. With ki > 0, or when the
 // condition fails, or for the lag model, the command interval over the whole
-// box is held and the open-loop step (open_loop_tube.hpp) encloses it.
+// box is held and the open-loop step (models/model_flow.hpp) encloses it.
 //
 // Way point switching (control/waypoint_tracker.hpp): a branch whose measured
 // position may or may not be within the margin of its target splits into "not
@@ -33,7 +33,7 @@
 
 #include "tubewatch/io/flight_log.hpp"
 #include "tubewatch/monitoring/monitor.hpp"
-#include "tubewatch/monitoring/uncertain_model.hpp"
+#include "tubewatch/models/uncertain_model.hpp"
 
 namespace tubewatch {
 
@@ -41,7 +41,7 @@ class ObstacleSets;
 
 /// Every closed-loop tube of one horizon (starts as in open loop). Throws
 /// SettingError when the way points are missing.
-std::vector<Tube> closed_loop_tubes(const FlightLog& log, const ObstacleSets& obstacles,
+std::vector<MonitoredTube> closed_loop_tubes(const FlightLog& log, const ObstacleSets& obstacles,
                                     const UncertainModel& model, const MonitorSettings& settings,
                                     double horizon_s);
 

@@ -6,7 +6,7 @@
 // measurement +- sensor_box and covers [t_s, t_s + h]; over each logged sample
 // interval [t_k, t_{k+1}] the logged command u_k is held, and the box at t_{k+1}
 // encloses every position the model allows (the model's enclosure is in
-// open_loop_tube.hpp). Each later measurement up to the first one at or after
+// models/model_flow.hpp). Each later measurement up to the first one at or after
 // t_s + h is compared with the tube's box at its time; that measurement starts
 // the next tube; `stride` K > 0 also starts a tube at every K-th measurement.
 //
@@ -31,8 +31,8 @@
 
 #include "tubewatch/geometry/vec3.hpp"
 #include "tubewatch/io/flight_log.hpp"
-#include "tubewatch/monitoring/position_box.hpp"
-#include "tubewatch/monitoring/uncertain_model.hpp"
+#include "tubewatch/models/position_box.hpp"
+#include "tubewatch/models/uncertain_model.hpp"
 #include "tubewatch/scene/scene.hpp"
 
 namespace tubewatch {
@@ -107,10 +107,10 @@ struct MonitorSettings {
   double reach_margin_m = 0.2;
   ReplayVariant variant;
   ClosedLoopSettings closed_loop;
-  /// Keep every step's boxes in Tube::steps (for figures); false keeps only the verdicts.
+  /// Keep every step's boxes in MonitoredTube::steps (for figures); false keeps only the verdicts.
   bool keep_steps = true;
   /// How open-loop tubes are propagated: "exact" (default: the closed forms of
-  /// open_loop_tube.hpp) or a validated integration method, "heun", "euler",
+  /// models/model_flow.hpp) or a validated integration method, "heun", "euler",
   /// "rk4" or "taylor" (validated_propagator.hpp). A method is supported in open
   /// loop with the logged sample times only (not with closed loop or
   /// variant.nominal_dt_hz: SettingError).
@@ -120,15 +120,12 @@ struct MonitorSettings {
   void validate() const;
 };
 
-// The integration layer (integration/tube.hpp) also has a tubewatch::TubeStep and
-// a tubewatch::Tube. The inline namespace gives the monitor's their own mangled
-// names, so a program that links both layers (the CLI, the bench, the validated
-// propagator) does not merge their implicit inline members (an ODR violation that
-// crashed on ~Tube); source code still writes tubewatch::Tube.
-inline namespace monitor_tubes {
+// The monitor's tube (MonitoredTube, its PositionStep boxes, comparisons and
+// verdicts) is a different thing from the integration layer's validated Tube
+// (integration/tube.hpp: enclosures of an ODE's state); each has its own name.
 
 /// One step of a tube: over [t0, t1] the position lies in `over_step`, at t1 in `at_end`.
-struct TubeStep {
+struct PositionStep {
   double t0 = 0.0, t1 = 0.0;
   PositionBox at_end{};
   PositionBox over_step{};
@@ -154,12 +151,12 @@ struct CollisionVerdict {
   double depth_m = 0.0;
 };
 
-struct Tube {
+struct MonitoredTube {
   std::size_t start_sample = 0, end_sample = 0;  ///< log indices of first/last covered measurement
   double t_start = 0.0, t_end = 0.0;
   bool truncated = false;        ///< the log ended before t_start + h
   PositionBox start_box{};
-  std::vector<TubeStep> steps;   ///< empty unless keep_steps
+  std::vector<PositionStep> steps;   ///< empty unless keep_steps
   std::vector<Comparison> comparisons;
   CollisionVerdict collision;
   int waypoint_index = 0;        ///< the way point current at the start
@@ -188,7 +185,7 @@ inline bool measurement_inside(Observation o, const PositionBox& measurement_box
 /// The comparison of measurement `sample` (time t, point p, box mb = p +- r) with a
 /// tube box: meets and inside as the model's observation says (measurement_inside);
 /// with the kNoisy observation, a tube whose start contradicts the model
-/// (Tube::model_contradicted) has neither. Exact.
+/// (MonitoredTube::model_contradicted) has neither. Exact.
 inline Comparison compare_measurement(Observation o, bool contradicted, std::size_t sample, double t,
                                       const PositionBox& mb, Vec3 p, const PositionBox& box) noexcept {
   const bool falsified = contradicted && o == Observation::kNoisy;
@@ -196,7 +193,6 @@ inline Comparison compare_measurement(Observation o, bool contradicted, std::siz
           largest_side(box)};
 }
 
-}  // inline namespace monitor_tubes
 
 struct Scores {
   std::size_t comparisons = 0, intersections = 0, inclusions = 0;
@@ -213,12 +209,12 @@ double warm_up_for(const UncertainModel& model) noexcept;
 
 /// c_cap, c_sub and sharpness of a set of comparisons (exact counts; the
 /// fractions are plain double quotients, not guaranteed quantities).
-Scores score(const std::vector<Tube>& tubes);
+Scores score(const std::vector<MonitoredTube>& tubes);
 
 struct HorizonResult {
   double horizon_s = 0.0;
   MonitorMode mode = MonitorMode::kOpenLoop;
-  std::vector<Tube> tubes;
+  std::vector<MonitoredTube> tubes;
   Scores scores;
   bool collision = false;
   double first_collision_t = std::numeric_limits<double>::infinity();

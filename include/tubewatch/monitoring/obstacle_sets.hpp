@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "tubewatch/monitoring/monitor.hpp"
-#include "tubewatch/monitoring/position_box.hpp"
+#include "tubewatch/models/position_box.hpp"
 #include "tubewatch/scene/scene.hpp"
 
 namespace tubewatch {

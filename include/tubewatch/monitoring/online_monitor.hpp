@@ -28,7 +28,7 @@
 //      again conditional on the model, which the log says was just falsified.
 //      For the lag model the velocity enclosure is carried by the propagation and,
 //      at every accepted measurement, intersected with lag_velocity_enclosure
-//      (open_loop_tube.hpp: a contractor on finite differences of the recent
+//      (models/velocity_contractor.hpp: a contractor on finite differences of the recent
 //      accepted measurements, kept in a fixed ring, VelocityHistory); both are
 //      enclosures of the velocity at that time, so is their intersection. The very
 //      first anchor, and the first after a re-centring, take |v_i| <= v_max (the
@@ -84,13 +84,15 @@
 #include "tubewatch/geometry/vec3.hpp"
 #include "tubewatch/io/flight_log.hpp"
 #include "tubewatch/monitoring/closed_loop_stepper.hpp"
-#include "tubewatch/monitoring/delay_line.hpp"
+#include "tubewatch/models/delay_line.hpp"
 #include "tubewatch/monitoring/monitor.hpp"
 #include "tubewatch/monitoring/obstacle_sets.hpp"
 #include "tubewatch/monitoring/online_tube.hpp"
-#include "tubewatch/monitoring/open_loop_tube.hpp"
-#include "tubewatch/monitoring/position_box.hpp"
-#include "tubewatch/monitoring/uncertain_model.hpp"
+#include "tubewatch/models/model_flow.hpp"
+#include "tubewatch/models/acting_commands.hpp"
+#include "tubewatch/models/velocity_contractor.hpp"
+#include "tubewatch/models/position_box.hpp"
+#include "tubewatch/models/uncertain_model.hpp"
 #include "tubewatch/scene/scene.hpp"
 
 namespace tubewatch {

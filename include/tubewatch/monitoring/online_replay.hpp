@@ -38,7 +38,7 @@
 #include "tubewatch/io/flight_log.hpp"
 #include "tubewatch/monitoring/monitor.hpp"
 #include "tubewatch/monitoring/online_monitor.hpp"
-#include "tubewatch/monitoring/uncertain_model.hpp"
+#include "tubewatch/models/uncertain_model.hpp"
 #include "tubewatch/scene/scene.hpp"
 
 namespace tubewatch {

@@ -27,8 +27,8 @@
 
 #include "tubewatch/monitoring/closed_loop_stepper.hpp"
 #include "tubewatch/monitoring/obstacle_sets.hpp"
-#include "tubewatch/monitoring/open_loop_tube.hpp"
-#include "tubewatch/monitoring/position_box.hpp"
+#include "tubewatch/models/model_flow.hpp"
+#include "tubewatch/models/position_box.hpp"
 
 namespace tubewatch {
 

@@ -1,7 +1,7 @@
 #pragma once
 // The open-loop tube of an UncertainModel computed by the validated integrator
 // (integration/validated_integrator.hpp) instead of the closed forms of
-// open_loop_tube.hpp: the product's "tubes integrated by a validated
+// models/model_flow.hpp: the product's "tubes integrated by a validated
 // Runge-Kutta method (Heun, as in the paper; others too)".
 //
 // The same tube as OpenLoopPropagator: the logged command u_k held over each
@@ -44,8 +44,8 @@
 #include <vector>
 
 #include "tubewatch/integration/integrator_settings.hpp"
-#include "tubewatch/monitoring/position_box.hpp"
-#include "tubewatch/monitoring/uncertain_model.hpp"
+#include "tubewatch/models/position_box.hpp"
+#include "tubewatch/models/uncertain_model.hpp"
 
 namespace tubewatch {
 
@@ -68,7 +68,7 @@ struct ValidatedTubeStats {
 /// truncation-error symbols; 16 avoids condensing them away on a 15 s tube).
 IntegratorSettings monitor_integrator_settings(IntegrationMethod method);
 
-/// "exact" -> nullopt (the closed forms of open_loop_tube.hpp); "heun", "euler",
+/// "exact" -> nullopt (the closed forms of models/model_flow.hpp); "heun", "euler",
 /// "rk4", "taylor" -> the method. Throws SettingError otherwise.
 std::optional<IntegrationMethod> parse_propagator(const std::string& name);
 

@@ -114,9 +114,9 @@
 
 #include "tubewatch/arithmetic/interval.hpp"
 #include "tubewatch/control/waypoint_tracker.hpp"
-#include "tubewatch/monitoring/delay_line.hpp"
-#include "tubewatch/monitoring/position_box.hpp"
-#include "tubewatch/monitoring/uncertain_model.hpp"
+#include "tubewatch/models/delay_line.hpp"
+#include "tubewatch/models/position_box.hpp"
+#include "tubewatch/models/uncertain_model.hpp"
 
 namespace tubewatch {
 

@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "tubewatch/monitoring/identify.hpp"
+#include "tubewatch/identification/identify.hpp"
 #include "tubewatch/monitoring/monitor.hpp"
 #include "tubewatch/planning/planner.hpp"
 #include "tubewatch/report/html_report.hpp"

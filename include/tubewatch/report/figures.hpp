@@ -66,7 +66,7 @@ struct FigureOptions {
 
 /// The figure as a standalone SVG document (with the XML declaration and the SVG
 /// namespace) or, with `inline_svg`, as a bare <svg> element for an HTML page.
-/// Tube boxes are <rect class="tube-box verdict-...">, one per box that meets
+/// MonitoredTube boxes are <rect class="tube-box verdict-...">, one per box that meets
 /// the window; the trajectory is one <polyline class="trajectory">.
 /// Throws SettingError when the scene's arena is not a valid box.
 std::string flight_figure_svg(const FlightFigureData& data, PlaneView view,

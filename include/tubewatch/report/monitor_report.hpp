@@ -13,7 +13,7 @@
 namespace tubewatch {
 
 /// The boxes of every tube of `h` as figure boxes: per step the box over the
-/// step (TubeStep::over_step, which encloses the positions during the step),
+/// step (PositionStep::over_step, which encloses the positions during the step),
 /// coloured kCollision when it meets an inflated obstacle of `scene` (inflation
 /// `inflation_m`), else kLeavesArena when it is not inside the arena, else kFree.
 /// Needs tubes computed with MonitorSettings::keep_steps (else only the start

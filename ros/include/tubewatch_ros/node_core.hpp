@@ -37,7 +37,7 @@ struct NodeSettings {
 
 struct NodeStep {
   std::optional<Vec3> command;  ///< to publish on cmd_vel (kControl only)
-  Tube tube;                    ///< the predicted tube from this pose
+  MonitoredTube tube;                    ///< the predicted tube from this pose
   std::string verdict;          ///< one line, see verdict_line()
   bool finished = false;        ///< goal reached: land
   bool alarm = false;           ///< collision possible or may leave the arena
@@ -47,7 +47,7 @@ struct NodeStep {
 ///   "t=<s> verdict=<safe|collision-possible|may-leave-arena|goal-reached|no-command>
 ///    [obstacle=<name> first_t=<s>] reach=<guaranteed|possible|no> wp=<index>
 ///    width=<m> command=<held|hold-on-alarm|external>"
-std::string verdict_line(double t, const Tube& tube, bool finished, bool have_command,
+std::string verdict_line(double t, const MonitoredTube& tube, bool finished, bool have_command,
                          const std::string& command_kind);
 
 class NodeCore {

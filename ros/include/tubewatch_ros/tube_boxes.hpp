@@ -14,7 +14,7 @@ namespace tubewatch::rosbridge {
 /// `scene` inflated by `inflation_m` (exact test on closed boxes), may leave the
 /// arena when not inside it, reach guaranteed for the last box when the tube's
 /// reach is guaranteed, safe otherwise. The bounds are the tube's exact doubles.
-std::vector<PlainBox> mark_tube(const Tube& tube, const Scene& scene, double inflation_m);
+std::vector<PlainBox> mark_tube(const MonitoredTube& tube, const Scene& scene, double inflation_m);
 
 /// The scene's raw obstacle boxes (kObstacle) and its arena (kArena, last).
 std::vector<PlainBox> scene_boxes(const Scene& scene);

@@ -8,7 +8,7 @@
 #include "tubewatch/geometry/vec3.hpp"
 #include "tubewatch/monitoring/monitor.hpp"
 #include "tubewatch/monitoring/obstacle_sets.hpp"
-#include "tubewatch/monitoring/uncertain_model.hpp"
+#include "tubewatch/models/uncertain_model.hpp"
 #include "tubewatch/scene/scene.hpp"
 
 namespace tubewatch::rosbridge {
@@ -25,8 +25,8 @@ class TubePredictor {
  public:
   virtual ~TubePredictor() = default;
   /// The tube from the measurement over the predictor's horizon, with its
-  /// collision, arena and reach verdicts filled in (Tube from monitor.hpp).
-  virtual Tube predict(const PredictionRequest& request) = 0;
+  /// collision, arena and reach verdicts filled in (MonitoredTube from monitor.hpp).
+  virtual MonitoredTube predict(const PredictionRequest& request) = 0;
 };
 
 struct HeldCommandSettings {
@@ -43,7 +43,7 @@ struct HeldCommandSettings {
 /// The paper's open-loop semantics from one measurement: the box measurement
 /// +- sensor_box, then the current command HELD over the whole horizon, stepped
 /// with the monitor's OpenLoopPropagator (each step an enclosure, outward-rounded; see
-/// open_loop_tube.hpp for the proof). The tube encloses every trajectory of the
+/// models/velocity_contractor.hpp for the proof). The tube encloses every trajectory of the
 /// model under that held command; it does not know that a controller will change
 /// the command later (that is what the closed-loop / online monitor adds). For a
 /// lag model the initial velocity is only known to be within +-v_max.
@@ -51,7 +51,7 @@ class HeldCommandPredictor final : public TubePredictor {
  public:
   /// Validates the model and the settings (SettingError).
   HeldCommandPredictor(UncertainModel model, const Scene& scene, HeldCommandSettings settings);
-  Tube predict(const PredictionRequest& request) override;
+  MonitoredTube predict(const PredictionRequest& request) override;
 
  private:
   UncertainModel model_;

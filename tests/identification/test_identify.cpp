@@ -10,8 +10,8 @@
 
 #include "tubewatch/core/error.hpp"
 #include "tubewatch/io/flight_log_csv.hpp"
-#include "tubewatch/monitoring/identify.hpp"
-#include "tubewatch/monitoring/uncertain_model.hpp"
+#include "tubewatch/identification/identify.hpp"
+#include "tubewatch/models/uncertain_model.hpp"
 #include "support/shared_data.hpp"
 
 namespace tubewatch {

@@ -29,7 +29,7 @@
 #include <string>
 #include <string_view>
 
-#include "tubewatch/monitoring/uncertain_model.hpp"
+#include "tubewatch/models/uncertain_model.hpp"
 
 namespace tubewatch {
 

@@ -1,5 +1,5 @@
 // The uncertain models and their presets (see uncertain_model.hpp).
-#include "tubewatch/monitoring/uncertain_model.hpp"
+#include "tubewatch/models/uncertain_model.hpp"
 
 #include <cmath>
 #include <string>

@@ -82,7 +82,7 @@
 #include "tubewatch/arithmetic/interval.hpp"
 #include "tubewatch/io/flight_log.hpp"
 #include "tubewatch/monitoring/monitor.hpp"
-#include "tubewatch/monitoring/uncertain_model.hpp"
+#include "tubewatch/models/uncertain_model.hpp"
 
 namespace tubewatch {
 

@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "tubewatch/core/error.hpp"
-#include "tubewatch/io/model_file.hpp"
+#include "tubewatch/models/model_file.hpp"
 
 namespace tubewatch {
 namespace {

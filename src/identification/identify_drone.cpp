@@ -1,5 +1,5 @@
 // Identification of the drone model (identify_drone.hpp: the method and why it is sound).
-#include "tubewatch/monitoring/identify_drone.hpp"
+#include "tubewatch/identification/identify_drone.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,9 @@
 
 #include "tubewatch/core/error.hpp"
 #include "tubewatch/monitoring/monitor.hpp"
-#include "tubewatch/monitoring/open_loop_tube.hpp"
+#include "tubewatch/models/model_flow.hpp"
+#include "tubewatch/models/acting_commands.hpp"
+#include "tubewatch/models/velocity_contractor.hpp"
 #include "tubewatch/monitoring/tube_windows.hpp"
 #include "tubewatch/simulation/calibration.hpp"
 
@@ -230,9 +232,9 @@ FitSpan span_of(const std::vector<BlockFit>& fits) {
   return sp;
 }
 
-PooledScores pool(const std::vector<Tube>& tubes, std::size_t first, std::size_t last, PooledScores out,
+PooledScores pool(const std::vector<MonitoredTube>& tubes, std::size_t first, std::size_t last, PooledScores out,
                   double* width_sum) {
-  for (const Tube& t : tubes) {
+  for (const MonitoredTube& t : tubes) {
     if (t.start_sample < first || t.start_sample >= last) continue;
     ++out.tubes;
     for (const Comparison& c : t.comparisons) {

@@ -11,7 +11,7 @@
 //      v' = ([k] * u - v) / [tau] + [beta_v],   w' = v
 //      [k] (m/s) per command unit, [tau] seconds (> 0), [beta_v] m/s^2, per axis;
 //      [v_max] an a priori bound of |v| per axis (m/s), used to enclose the
-//      initial velocity soundly (see lag_initial_velocity in open_loop_tube.hpp).
+//      initial velocity soundly (see lag_initial_velocity in velocity_contractor.hpp).
 //    With a latency [L] and a heading offset [psi] it is the drone model of
 //    issue 12 (docs/identification.md, "The drone model"):
 //      v' = ([k] o R([psi]) u(t - [L]) - v) / [tau] + [d],   w' = v
@@ -20,7 +20,7 @@
 //      per-axis product, L the command latency (s), [d] = [beta_v]. L and psi
 //      are the airframe's and the radio link's: one unknown value per tube; a
 //      tube encloses every L in [L] and psi in [psi] (acting_command in
-//      open_loop_tube.hpp takes the hull over them, which also covers values
+//      acting_commands.hpp takes the hull over them, which also covers values
 //      that change within a tube).
 //
 // ParameterVariation says what the interval parameters mean over one tube:

@@ -5,7 +5,7 @@
 #include <random>
 
 #include "tubewatch/core/error.hpp"
-#include "tubewatch/monitoring/uncertain_model.hpp"
+#include "tubewatch/models/uncertain_model.hpp"
 
 namespace tubewatch {
 namespace {

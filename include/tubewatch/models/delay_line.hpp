@@ -26,7 +26,7 @@
 #include <span>
 
 #include "tubewatch/arithmetic/interval.hpp"
-#include "tubewatch/monitoring/uncertain_model.hpp"
+#include "tubewatch/models/uncertain_model.hpp"
 
 namespace tubewatch {
 

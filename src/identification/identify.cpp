@@ -1,6 +1,6 @@
 // Model identification (identify.hpp gives the method and its proof).
-#include "tubewatch/monitoring/identify.hpp"
-#include "tubewatch/monitoring/identify_drone.hpp"
+#include "tubewatch/identification/identify.hpp"
+#include "tubewatch/identification/identify_drone.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,8 +9,9 @@
 #include <string>
 
 #include "tubewatch/core/error.hpp"
-#include "tubewatch/monitoring/open_loop_tube.hpp"
-#include "tubewatch/monitoring/position_box.hpp"
+#include "tubewatch/models/model_flow.hpp"
+#include "tubewatch/models/velocity_contractor.hpp"
+#include "tubewatch/models/position_box.hpp"
 
 namespace tubewatch {
 

@@ -1,5 +1,5 @@
 // The lag model's initial-velocity contractor (lag_velocity_enclosure,
-// open_loop_tube.hpp) against sampled trajectories of the model itself: the true
+// models/velocity_contractor.hpp) against sampled trajectories of the model itself: the true
 // velocity must lie in the enclosure at every sample (zero escapes), the passes of
 // the contractor only shrink it, and on the authors' real flight it is far tighter
 // than the a priori bound.
@@ -13,9 +13,10 @@
 
 #include "support/shared_data.hpp"
 #include "tubewatch/io/flight_log_csv.hpp"
-#include "tubewatch/io/model_file.hpp"
+#include "tubewatch/models/model_file.hpp"
 #include "tubewatch/monitoring/online_monitor.hpp"
-#include "tubewatch/monitoring/open_loop_tube.hpp"
+#include "tubewatch/models/model_flow.hpp"
+#include "tubewatch/models/velocity_contractor.hpp"
 
 namespace tubewatch {
 namespace {
@@ -82,7 +83,7 @@ std::size_t escapes_on_one_flight(std::mt19937_64& rng, const LagVelocityModel& 
   return escapes;
 }
 
-// lag_step_coefficients memoises per thread (open_loop_tube.cpp): whatever the
+// lag_step_coefficients memoises per thread (models/model_flow.cpp): whatever the
 // order, the evictions and the collisions in its 512 slots, a query returns the
 // very Intervals of the first computation, and they enclose exp(-dt/tau) at
 // sampled points (a memo returning a wrong entry would fail one or the other).

@@ -5,7 +5,7 @@
 
 #include <random>
 
-#include "tubewatch/monitoring/open_loop_tube.hpp"
+#include "tubewatch/models/model_flow.hpp"
 
 namespace tubewatch {
 namespace {

@@ -55,8 +55,8 @@
 #include <vector>
 
 #include "tubewatch/io/flight_log.hpp"
-#include "tubewatch/monitoring/identify.hpp"
-#include "tubewatch/monitoring/uncertain_model.hpp"
+#include "tubewatch/identification/identify.hpp"
+#include "tubewatch/models/uncertain_model.hpp"
 
 namespace tubewatch {
 

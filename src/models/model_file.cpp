@@ -1,5 +1,5 @@
 // Model files (YAML) <-> UncertainModel, errors naming file, line and field.
-#include "tubewatch/io/model_file.hpp"
+#include "tubewatch/models/model_file.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -215,7 +215,7 @@ UncertainModel load_model(const std::filesystem::path& path) {
 
 std::string model_to_yaml(const UncertainModel& model) {
   std::ostringstream o;
-  o << "# tubewatch uncertain model (include/tubewatch/io/model_file.hpp)\n";
+  o << "# tubewatch uncertain model (include/tubewatch/models/model_file.hpp)\n";
   if (model.is_affine()) {
     const AffineVelocityModel& a = model.affine();
     o << "kind: affine            # w' = [alpha] u + [beta]\n";
