@@ -14,6 +14,7 @@
 #include "tubewatch/mission/mission.hpp"
 #include "tubewatch/scene/default_scene.hpp"
 #include "tubewatch/scene/scene_file.hpp"
+#include "tubewatch/core/atomic_file.hpp"
 
 namespace tubewatch::cli {
 namespace {
@@ -55,7 +56,6 @@ void run(const MissionOptions& o) {
   const nlohmann::json j = to_json(r);
   if (!o.report.empty()) {
     std::filesystem::create_directories(o.report);
-    std::ofstream f(std::filesystem::path(o.report) / "mission.json");
     nlohmann::json full = j;
     full["scene"] = scene.source;
     full["model"] = model.name;
@@ -65,8 +65,7 @@ void run(const MissionOptions& o) {
       for (const Vec3& v : p) pj.push_back({v.x, v.y, v.z});
       full["plans"].push_back(pj);
     }
-    f << full.dump(2) << '\n';
-    if (!f) throw Error("cannot write " + (std::filesystem::path(o.report) / "mission.json").string());
+    write_file_atomically(std::filesystem::path(o.report) / "mission.json", full.dump(2) + "\n");
     std::cerr << "tubewatch mission: report written to " << o.report << "/mission.json\n";
   }
   if (o.json) {

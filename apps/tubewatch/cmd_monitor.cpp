@@ -103,7 +103,9 @@ UncertainModel resolve_model(const std::string& name) {
 }
 
 
-double json_number(double x) { return std::isfinite(x) ? x : 0.0; }
+// A number for JSON: null when it is undefined (a score without comparisons) or
+// unbounded (a tube without finite bounds), never a value standing in for it.
+nlohmann::json json_number(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 nlohmann::json interval_json(const Interval& x) { return nlohmann::json::array({x.lb(), x.ub()}); }
 
@@ -219,7 +221,7 @@ void run_online(const MonitorOptions& o) {
       e["wall_p50_us"] = h.wall_p50_us;
       e["wall_p99_us"] = h.wall_p99_us;
       e["wall_max_us"] = h.wall_max_us;
-      e["mean_anchor_age_s"] = h.mean_anchor_age_s;
+      e["mean_anchor_age_s"] = json_number(h.mean_anchor_age_s);
       e["last_verdict"] = to_string(h.last_verdict.kind);
       e["events"] = nlohmann::json::array();
       for (const OnlineReplayEvent& ev : h.events) e["events"].push_back(online_event_json(ev));
@@ -320,12 +322,12 @@ void run_monitor(const MonitorOptions& o) {
       e["c_sub"] = json_number(h.scores.c_sub);
       e["comparisons"] = h.scores.comparisons;
       e["collision"] = h.collision;
-      e["first_collision_t"] = h.collision ? nlohmann::json(h.first_collision_t) : nlohmann::json(nullptr);
+      e["first_collision_t"] = h.collision ? json_number(h.first_collision_t) : nlohmann::json(nullptr);
       e["first_collision_obstacle"] = h.first_collision_obstacle;
-      e["max_depth_m"] = h.max_depth_m;
+      e["max_depth_m"] = json_number(h.max_depth_m);
       e["may_leave_arena"] = h.may_leave_arena;
       e["mean_width_m"] = json_number(h.scores.mean_width_m);
-      e["max_width_m"] = h.scores.max_width_m;
+      e["max_width_m"] = json_number(h.scores.max_width_m);
       e["tubes"] = h.tubes.size();
       j["horizons"].push_back(e);
     }

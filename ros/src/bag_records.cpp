@@ -10,14 +10,47 @@
 #include <std_msgs/Int32.h>
 #include <std_msgs/Time.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <string>
+#include <system_error>
 
 #include "tubewatch/core/error.hpp"
 #include "tubewatch_ros/ros_messages.hpp"
 
 namespace tubewatch::rosbridge {
 namespace {
+
+// A bag is written whole or not at all, as every tubewatch output file
+// (core/atomic_file.hpp): rosbag writes to a temporary name beside the target,
+// renamed onto it once the bag is closed; the destructor removes the temporary
+// file when that did not happen (an exception on the way).
+class WholeBagFile {
+ public:
+  explicit WholeBagFile(const std::string& path)
+      : path_(path), tmp_(path + ".partial-" + std::to_string(static_cast<long long>(::getpid()))) {}
+  WholeBagFile(const WholeBagFile&) = delete;
+  WholeBagFile& operator=(const WholeBagFile&) = delete;
+  ~WholeBagFile() {
+    if (committed_) return;
+    std::error_code ec;
+    std::filesystem::remove(tmp_, ec);
+  }
+  const std::string& temporary() const { return tmp_; }
+  void commit() {
+    std::error_code ec;
+    std::filesystem::rename(tmp_, path_, ec);
+    if (ec) throw Error("cannot write '" + path_ + "': " + ec.message());
+    committed_ = true;
+  }
+
+ private:
+  std::string path_, tmp_;
+  bool committed_ = false;
+};
 
 constexpr std::int64_t kNsPerS = 1'000'000'000;
 
@@ -157,7 +190,8 @@ BagFlightRecords read_bag_records(const std::string& path, const BagTopics& tp) 
 void write_bag_records(const std::string& path, const BagTopics& tp, const BagFlightRecords& rec,
                        const std::string& frame_id) {
   try {
-    rosbag::Bag bag(path, rosbag::bagmode::Write);
+    WholeBagFile file(path);
+    rosbag::Bag bag(file.temporary(), rosbag::bagmode::Write);
     if (rec.time_origin_s && !rec.poses.empty()) {
       std_msgs::Time origin;
       origin.data = ros::Time(static_cast<std::uint32_t>(*rec.time_origin_s), 0);
@@ -219,6 +253,7 @@ void write_bag_records(const std::string& path, const BagTopics& tp, const BagFl
       }
     }
     bag.close();
+    file.commit();
   } catch (const rosbag::BagException& e) {
     throw Error("bag writer: " + path + ": " + e.what());
   }
@@ -229,7 +264,8 @@ void write_marker_bag(const std::string& path, const std::string& frame_id,
                       const std::vector<std::pair<std::int64_t, std::vector<PlainBox>>>& tubes,
                       const std::string& topic, const std::string& scene_topic) {
   try {
-    rosbag::Bag bag(path, rosbag::bagmode::Write);
+    WholeBagFile file(path);
+    rosbag::Bag bag(file.temporary(), rosbag::bagmode::Write);
     if (!tubes.empty()) {
       const ros::Time t0 = from_ns(tubes.front().first);
       bag.write(scene_topic, t0, box_markers(scene, frame_id, t0, "scene"));
@@ -239,6 +275,7 @@ void write_marker_bag(const std::string& path, const std::string& frame_id,
       bag.write(topic, t, box_markers(boxes, frame_id, t, "tube"));
     }
     bag.close();
+    file.commit();
   } catch (const rosbag::BagException& e) {
     throw Error("marker bag: " + path + ": " + e.what());
   }

@@ -16,6 +16,7 @@
 
 #include "tubewatch/core/bad_input.hpp"
 #include "tubewatch/core/error.hpp"
+#include "tubewatch/core/atomic_file.hpp"
 
 namespace tubewatch {
 namespace {
@@ -293,32 +294,7 @@ void write_flight_log(std::ostream& out, const FlightLog& log, LogFormat format)
 }
 
 void write_flight_log(const std::filesystem::path& file, const FlightLog& log, LogFormat format) {
-  std::filesystem::path tmp = file;
-  tmp += ".partial";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error("cannot open '" + tmp.string() + "' for writing");
-    try {
-      write_flight_log(out, log, format);
-    } catch (...) {
-      out.close();
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw;
-    }
-    out.close();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw Error("write error on '" + tmp.string() + "'");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw Error("cannot rename the flight log to '" + file.string() + "'");
-  }
+  write_file_atomically(file, [&](std::ostream& out) { write_flight_log(out, log, format); });
 }
 
 }  // namespace tubewatch

@@ -9,6 +9,7 @@
 
 #include "tubewatch/core/bad_input.hpp"
 #include "tubewatch/core/error.hpp"
+#include "tubewatch/core/atomic_file.hpp"
 
 namespace tubewatch {
 namespace {
@@ -91,26 +92,24 @@ std::vector<Vec3> read_path_csv(std::istream& in, const std::string& name) {
 }
 
 void write_path_csv(const std::filesystem::path& file, const std::vector<Vec3>& path) {
-  std::ofstream out(file);
-  if (!out) throw InputError({file.string(), 0, ""}, "cannot write path file");
-  out << "x,y,z\n";
-  for (const Vec3& p : path) out << num(p.x) << ',' << num(p.y) << ',' << num(p.z) << '\n';
-  if (!out) throw InputError({file.string(), 0, ""}, "write failed");
+  write_file_atomically(file, [&](std::ostream& out) {
+    out << "x,y,z\n";
+    for (const Vec3& p : path) out << num(p.x) << ',' << num(p.y) << ',' << num(p.z) << '\n';
+  });
 }
 
 void write_tree_csv(const std::filesystem::path& file, const std::vector<Vec3>& nodes,
                     const std::vector<int>& parents) {
-  std::ofstream out(file);
-  if (!out) throw InputError({file.string(), 0, ""}, "cannot write tree file");
-  out << "x0,y0,z0,x1,y1,z1\n";
-  for (std::size_t i = 0; i < nodes.size() && i < parents.size(); ++i) {
-    if (parents[i] < 0) continue;
-    const Vec3& a = nodes[static_cast<std::size_t>(parents[i])];
-    const Vec3& b = nodes[i];
-    out << num(a.x) << ',' << num(a.y) << ',' << num(a.z) << ',' << num(b.x) << ',' << num(b.y) << ','
-        << num(b.z) << '\n';
-  }
-  if (!out) throw InputError({file.string(), 0, ""}, "write failed");
+  write_file_atomically(file, [&](std::ostream& out) {
+    out << "x0,y0,z0,x1,y1,z1\n";
+    for (std::size_t i = 0; i < nodes.size() && i < parents.size(); ++i) {
+      if (parents[i] < 0) continue;
+      const Vec3& a = nodes[static_cast<std::size_t>(parents[i])];
+      const Vec3& b = nodes[i];
+      out << num(a.x) << ',' << num(a.y) << ',' << num(a.z) << ',' << num(b.x) << ',' << num(b.y) << ','
+          << num(b.z) << '\n';
+    }
+  });
 }
 
 }  // namespace tubewatch

@@ -12,6 +12,7 @@
 
 #include "tubewatch/core/error.hpp"
 #include "tubewatch/core/yaml_reader.hpp"
+#include "tubewatch/core/atomic_file.hpp"
 
 namespace tubewatch {
 namespace {
@@ -262,10 +263,7 @@ std::string model_to_yaml(const UncertainModel& model) {
 }
 
 void save_model(const UncertainModel& model, const std::filesystem::path& path) {
-  std::ofstream out(path);
-  if (!out) throw InputError({path.string(), 0, ""}, "cannot write the model file");
-  out << model_to_yaml(model);
-  if (!out) throw InputError({path.string(), 0, ""}, "write failed");
+  write_file_atomically(path, model_to_yaml(model));
 }
 
 }  // namespace tubewatch

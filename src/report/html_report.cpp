@@ -1,13 +1,13 @@
 #include "tubewatch/report/html_report.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <system_error>
 
 #include "tubewatch/core/error.hpp"
 #include "tubewatch/report/svg_canvas.hpp"
 #include "tubewatch/report/xml_escape.hpp"
 #include "tubewatch/version.hpp"
+#include "tubewatch/core/atomic_file.hpp"
 
 namespace tubewatch {
 namespace {
@@ -79,7 +79,14 @@ std::string td(const std::string& text, const char* cls = nullptr) {
   if (cls != nullptr) s += std::string(" class=\"") + cls + '"';
   return s + '>' + xml_escape(text) + "</td>";
 }
-std::string fraction(double v) { return format_number(v, 3); }
+// A score cell: "-" when undefined (no comparison), "unbounded" for a width
+// without a finite bound; never "nan" or "inf" in the report.
+std::string score_cell(double v, int decimals) {
+  if (std::isnan(v)) return "-";
+  if (std::isinf(v)) return "unbounded";
+  return format_number(v, decimals);
+}
+std::string fraction(double v) { return score_cell(v, 3); }
 
 std::string score_table(const ReportInput& in) {
   bool paper = false;
@@ -96,9 +103,9 @@ std::string score_table(const ReportInput& in) {
     s += "<tr class=\"score-row\">" + td(horizon_text(r.horizon_s)) + td(r.mode, "text") +
          td(std::to_string(r.tubes)) + td(std::to_string(r.comparisons)) + td(fraction(r.c_cap)) +
          td(fraction(r.c_sub)) + td(r.collision ? "Yes" : "No", r.collision ? "yes" : "no") +
-         td(r.first_collision_t ? format_number(*r.first_collision_t, 3) : "-") +
+         td(r.first_collision_t ? score_cell(*r.first_collision_t, 3) : "-") +
          td(r.collision_obstacle.empty() ? "-" : r.collision_obstacle, "text") +
-         td(format_number(r.mean_width_m, 4)) + td(format_number(r.max_width_m, 4));
+         td(score_cell(r.mean_width_m, 4)) + td(score_cell(r.max_width_m, 4));
     if (paper) {
       s += td(r.paper_c_cap ? fraction(*r.paper_c_cap) : "-", "paper") +
            td(r.paper_c_sub ? fraction(*r.paper_c_sub) : "-", "paper") +
@@ -121,19 +128,6 @@ std::string kv_table(const std::vector<std::pair<std::string, std::string>>& row
   return s + "</table>\n";
 }
 
-void write_whole_file(const std::filesystem::path& p, const std::string& content) {
-  const std::filesystem::path tmp = p.string() + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw SettingError("report: cannot write " + tmp.string());
-    f.write(content.data(), static_cast<std::streamsize>(content.size()));
-    f.flush();
-    if (!f) throw SettingError("report: cannot write " + tmp.string());
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, p, ec);
-  if (ec) throw SettingError("report: cannot write " + p.string() + ": " + ec.message());
-}
 
 }  // namespace
 
@@ -180,11 +174,11 @@ ReportFiles write_report(const std::filesystem::path& dir, const ReportInput& in
   }
   ReportFiles out;
   for (const auto& [p, text] : svgs) {
-    write_whole_file(p, text);
+    write_file_atomically(p, text);
     out.svgs.push_back(p);
   }
   out.html = dir / "report.html";
-  write_whole_file(out.html, html);
+  write_file_atomically(out.html, html);
   return out;
 }
 

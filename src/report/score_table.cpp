@@ -1,6 +1,8 @@
 #include "tubewatch/report/score_table.hpp"
 
+#include <cmath>
 #include <iomanip>
+#include <string>
 #include <sstream>
 
 #include "tubewatch/monitoring/paper_reference.hpp"
@@ -8,6 +10,22 @@
 namespace tubewatch {
 namespace {
 const char* yes_no(bool b) { return b ? "Yes" : "No"; }
+
+// One table cell: 3 decimals, "-" for a score that is undefined (no comparison),
+// "unbounded" for a width without a finite bound, and 3 significant digits from
+// 10^5 on (a diverged tube's 10^12 m ran into the next column and read as one
+// number). Never a NaN or an inf on the terminal.
+std::string cell(double x) {
+  if (std::isnan(x)) return "-";
+  if (std::isinf(x)) return "unbounded";
+  std::ostringstream o;
+  if (std::fabs(x) >= 1e5) {
+    o << std::setprecision(3) << std::scientific << x;
+  } else {
+    o << std::fixed << std::setprecision(3) << x;
+  }
+  return o.str();
+}
 }  // namespace
 
 std::string format_score_table(const std::vector<HorizonResult>& horizons, bool paper_columns) {
@@ -22,14 +40,14 @@ std::string format_score_table(const std::vector<HorizonResult>& horizons, bool 
     std::ostringstream hz;
     hz << std::setprecision(3) << std::defaultfloat << h.horizon_s << " s";
     os << std::setw(9) << hz.str() << std::setw(13) << to_string(h.mode) << std::setw(7) << h.tubes.size()
-       << std::setw(8) << h.scores.comparisons << std::setprecision(3) << std::setw(8) << h.scores.c_cap
-       << std::setw(8) << h.scores.c_sub << std::setw(11) << yes_no(h.collision);
+       << std::setw(8) << h.scores.comparisons << std::setprecision(3) << std::setw(8) << cell(h.scores.c_cap)
+       << std::setw(8) << cell(h.scores.c_sub) << std::setw(11) << yes_no(h.collision);
     if (h.collision) {
-      os << std::setw(10) << h.first_collision_t << std::setw(9) << h.max_depth_m;
+      os << std::setw(10) << cell(h.first_collision_t) << std::setw(9) << cell(h.max_depth_m);
     } else {
       os << std::setw(10) << "-" << std::setw(9) << "-";
     }
-    os << std::setw(9) << h.scores.mean_width_m << std::setw(9) << h.scores.max_width_m;
+    os << std::setw(9) << cell(h.scores.mean_width_m) << ' ' << std::setw(8) << cell(h.scores.max_width_m);
     if (paper_columns) {
       if (const auto p = paper_table_column(h.horizon_s)) {
         os << "|        " << std::setw(6) << p->c_cap << std::setw(6) << p->c_sub << yes_no(p->collision);

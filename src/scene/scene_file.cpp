@@ -11,6 +11,7 @@
 
 #include "tubewatch/core/error.hpp"
 #include "tubewatch/core/yaml_reader.hpp"
+#include "tubewatch/core/atomic_file.hpp"
 
 namespace tubewatch {
 namespace {
@@ -234,10 +235,7 @@ std::string to_yaml(const Scene& s) {
 }
 
 void save_scene(const Scene& scene, const std::filesystem::path& path) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw InputError({path.string(), 0, ""}, "cannot write scene file");
-  out << to_yaml(scene);
-  if (!out) throw InputError({path.string(), 0, ""}, "write failed");
+  write_file_atomically(path, to_yaml(scene));
 }
 
 void validate_scene(const Scene& scene) {

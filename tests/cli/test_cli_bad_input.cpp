@@ -130,5 +130,24 @@ TEST(CliBadInput, ModelBoundsBeyondThePhysicalRangesNameTheParameter) {
   }
 }
 
+// An output that cannot be written (its directory is missing, or it is a directory):
+// a non-zero exit, the file named, and nothing left behind (core/atomic_file.hpp).
+TEST(CliBadInput, AnOutputThatCannotBeWrittenNamesTheFileAndLeavesNothing) {
+  const fs::path missing = temp_dir() / "no-such-dir" / "path.csv";
+  CliRun r = test::run_tubewatch("plan --seed 1 --out '" + missing.string() + "'", temp_dir());
+  EXPECT_NE(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find(missing.string()), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(missing.parent_path()));
+
+  const fs::path busy = temp_dir() / "busy.csv";
+  fs::create_directories(busy / "inside");
+  r = test::run_tubewatch("fly --seed 1 --out '" + busy.string() + "'", temp_dir());
+  EXPECT_NE(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find(busy.string()), std::string::npos) << r.err;
+  for (const auto& e : fs::directory_iterator(temp_dir())) {
+    EXPECT_EQ(e.path().filename().string().find(".partial"), std::string::npos) << e.path();
+  }
+}
+
 }  // namespace
 }  // namespace tubewatch
