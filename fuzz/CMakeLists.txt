@@ -10,13 +10,15 @@
 #   fuzz_flight_log   flight log CSV    read_flight_log      io/flight_log_csv.hpp (both formats)
 #   fuzz_path_csv     path CSV          read_path_csv        io/path_csv.hpp
 #   fuzz_tello_state  Tello state text  parse_tello_state    tello/tello_state.hpp
-set(tw_fuzz_targets scene model mission flight_log path_csv tello_state)
+#   fuzz_ulog         PX4 ULog          parse_ulog, px4_flight_log  io/ulog.hpp, io/px4_flight_log.hpp
+set(tw_fuzz_targets scene model mission flight_log path_csv tello_state ulog)
 set(tw_fuzz_libs_scene tubewatch_scene)
 set(tw_fuzz_libs_model tubewatch_io tubewatch_models)   # UncertainModel::validate
 set(tw_fuzz_libs_mission tubewatch_mission)
 set(tw_fuzz_libs_flight_log tubewatch_io)
 set(tw_fuzz_libs_path_csv tubewatch_io)
 set(tw_fuzz_libs_tello_state tubewatch_tello)
+set(tw_fuzz_libs_ulog tubewatch_io)
 if(TUBEWATCH_ROS)
   #   fuzz_rosbag     ROS 1 bag         read_flight_bag      ros/include/tubewatch_ros/flight_bag.hpp
   # (scripts/fuzz.sh --ros). No long job: it finds an out-of-memory inside

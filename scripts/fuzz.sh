@@ -33,7 +33,7 @@ ros=0
 build_dir=build-fuzz
 build_jobs=1
 build=1
-all_targets=(scene model mission flight_log path_csv tello_state)
+all_targets=(scene model mission flight_log path_csv tello_state ulog)
 targets=("${all_targets[@]}")
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -135,6 +135,13 @@ seed_dirs() {  # the read-only seed folders of target $1, one a line
       printf 'pitch:1;roll:-2;yaw:45; vgx:3;vgy:-4;vgz:0;templ:70;temph:72;tof:87;h:80;bat:55;baro:101.5;time:12;agx:10.00;agy:-5.00;agz:-1001.00;\r\n' >"$s/no-pad.txt"
       printf 'h:80;bat:55;' >"$s/short.txt"
       ;;
+    ulog)
+      # Small valid ULog files cut from PX4's sample logs, and their first 8 KB.
+      if [[ -d "$shared/px4-ulog" ]]; then
+        /usr/bin/python3 fuzz/make_ulog_seeds.py "$s" "$shared"/px4-ulog/*.ulg >&2 ||
+          echo "fuzz: could not write the ULog seeds; fuzzing ulog from nothing" >&2
+      fi
+      ;;
     rosbag)
       # Small bags of the authors' first rows, written by rosbag's Python API.
       if [[ -f "$shared/tello-u2is/command.txt" ]]; then
@@ -167,7 +174,7 @@ run_one() {  # target; writes logs/<t>.log and logs/<t>.rc
   local rc=0
   # The first folder is the writable corpus; the seed folders after it are only read.
   local len="$max_len"
-  if [[ -z "$len" && "$t" == rosbag ]]; then len=16384; elif [[ -z "$len" ]]; then len=4096; fi
+  if [[ -z "$len" && ( "$t" == rosbag || "$t" == ulog ) ]]; then len=16384; elif [[ -z "$len" ]]; then len=4096; fi
   "$bin" -max_len="$len" -rss_limit_mb=1024 -timeout=1 "${limits[@]}" \
     -dict="fuzz/$t.dict" -artifact_prefix="$art/" "$corpus" "${dirs[@]}" \
     >"$out/logs/$t.log" 2>&1 || rc=$?

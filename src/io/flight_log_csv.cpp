@@ -17,6 +17,8 @@
 #include "tubewatch/core/bad_input.hpp"
 #include "tubewatch/core/error.hpp"
 #include "tubewatch/core/atomic_file.hpp"
+#include "tubewatch/io/px4_flight_log.hpp"
+#include "tubewatch/io/ulog.hpp"
 
 namespace tubewatch {
 namespace {
@@ -247,6 +249,13 @@ FlightLog read_flight_log(std::istream& in, const std::string& source_name) {
 FlightLog read_flight_log(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError({file.string(), 0, ""}, "cannot open the flight log");
+  // A PX4 ULog file (its magic bytes) goes to the ULog reader (px4_flight_log.hpp).
+  std::vector<std::uint8_t> head(7, 0);
+  in.read(reinterpret_cast<char*>(head.data()), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  if (is_ulog(head)) return read_px4_flight_log(file);
+  in.clear();
+  in.seekg(0);
   return read_flight_log(in, file.string());
 }
 

@@ -30,8 +30,10 @@
 
 namespace tubewatch {
 
-/// Reads a flight log from a file, detecting its format (see the file comment).
-/// Throws InputError (file, line, column) on a missing file or any bad row.
+/// Reads a flight log from a file, detecting its format (see the file comment); a
+/// PX4 ULog file (its magic bytes) is read by read_px4_flight_log
+/// (px4_flight_log.hpp). Throws InputError (file, line, column; for ULog the byte
+/// offset) on a missing file or any bad row.
 FlightLog read_flight_log(const std::filesystem::path& file);
 
 /// Reads a flight log from a stream; `source_name` is used in error messages and
