@@ -18,14 +18,19 @@ struct DemoOptions {
   std::string out = "tubewatch-demo";
 };
 
-void print_model(const Identification& id) {
+void print_model(const DroneIdentification& id) {
+  const LagVelocityModel& l = id.model.lag();
   const char* axis = "xyz";
-  std::cout << "identified model (affine, per sample; c_sub = 1 proved on the training flight):\n";
+  std::cout << "identified drone model (v' = ([k] R([psi]) u(t - [L]) - v) / [tau] + [d]; c_sub = 1 proved on the "
+               "training flight, "
+            << id.training.comparisons << " comparisons):\n";
   for (int i = 0; i < 3; ++i) {
-    const AxisIdentification& a = id.axes[static_cast<std::size_t>(i)];
-    std::cout << "  " << axis[i] << ": alpha = [" << a.alpha.lb() << ", " << a.alpha.ub() << "], beta = ["
-              << a.beta.lb() << ", " << a.beta.ub() << "] m/s\n";
+    const auto k = static_cast<std::size_t>(i);
+    std::cout << "  " << axis[i] << ": k = [" << l.k[k].lb() << ", " << l.k[k].ub() << "], tau = [" << l.tau[k].lb()
+              << ", " << l.tau[k].ub() << "] s, d = [" << l.beta_v[k].lb() << ", " << l.beta_v[k].ub() << "] m/s^2\n";
   }
+  std::cout << "  latency L = [" << l.latency.lb() << ", " << l.latency.ub() << "] s, heading psi = ["
+            << l.heading.lb() << ", " << l.heading.ub() << "] rad\n";
 }
 
 void run_demo_command(DemoOptions& o) {
@@ -54,6 +59,25 @@ void run_demo_command(DemoOptions& o) {
   std::vector<HorizonResult> rows = r.open_loop.horizons;
   rows.insert(rows.end(), r.closed_loop.horizons.begin(), r.closed_loop.horizons.end());
   std::cout << format_score_table(rows, false);
+  std::cout << "validation flight, true centre: " << r.validation_clearance_m << " m from '" << r.validation_closest
+            << "' at the closest (inflated margin " << r.scene.inflation << " m: "
+            << (r.validation_clearance_m < r.scene.inflation ? "inside it, the body may have touched"
+                                                             : "never inside it")
+            << ")\n";
+  if (r.unsafe) {
+    const UnsafeFlight& u = *r.unsafe;
+    std::cout << "unsafe flight: the RRT* path with a way point " << u.waypoint_clearance_m << " m from '" << u.obstacle
+              << "' (inside its " << r.scene.inflation << " m inflated margin); flown, the drone's centre came "
+              << u.true_clearance_m << " m from it\n"
+              << format_score_table(u.monitored.horizons, false);
+    for (const HorizonResult& h : u.monitored.horizons) {
+      std::cout << "  " << h.horizon_s << " s: "
+                << (h.collision ? "flagged: obstacle '" + h.first_collision_obstacle + "' from t >= " +
+                                      std::to_string(h.first_collision_t) + " s"
+                                : std::string("NOT flagged"))
+                << '\n';
+    }
+  }
   if (r.real) {
     std::cout << "monitor: " << s.real_log->string()
               << " with the paper's model, the authors' boxes and sensor box +-0.1 m (open loop):\n"
