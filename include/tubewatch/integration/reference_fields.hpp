@@ -3,7 +3,7 @@
 // number type (vector_field.hpp), for the oracle tests
 // (tests/integration/test_nonlinear_oracles.cpp), the benchmarks
 // (bench/bench_integration.cpp) and as examples of a user's own field.
-// The parameter p[0] of each is the uncertain one.
+// The parameter p[0] of each is the uncertain one (LotkaVolterra has none).
 #include <span>
 
 namespace tubewatch::reference_fields {
@@ -34,6 +34,16 @@ struct Brusselator {
     const T x2y = (y[0] * y[0]) * y[1];
     dy[0] = 1.0 + x2y - (p[0] + 1.0) * y[0];
     dy[1] = p[0] * y[0] - x2y;
+  }
+};
+
+/// Lotka-Volterra of the ARCH-COMP LOVO21 benchmark: x' = 3x - 3xy, y' = xy - y
+/// (no parameter).
+struct LotkaVolterra {
+  template <class T>
+  void operator()(const T&, std::span<const T> y, std::span<const T>, std::span<T> dy) const {
+    dy[0] = 3.0 * y[0] - 3.0 * (y[0] * y[1]);
+    dy[1] = y[0] * y[1] - y[1];
   }
 };
 

@@ -1,0 +1,159 @@
+// ARCH-COMP "nonlinear dynamics" problems (issue 17), measured the way
+// ../shared/anchors/dynibex-arch/ measures DynIbex: one core, wall time, the
+// final set's measure. Each case sets the counters `verified` (1: the
+// integration reached T and the property holds; 0: it did not) and `width` (the
+// measure the competition reports for that problem).
+//
+// Arch/LOVO21: Lotka-Volterra x' = 3x - 3xy, y' = xy - y, X0 = [1.288, 1.312] x
+//   [1, 1], T = 3.64, the flow only; width = the area of the final box (product of
+//   its widths). DynIbex: Heun 0.10 s, area 8.2e-5; tuned RK4 0.34 s, 3.07e-5.
+// Arch/VDP: Van der Pol mu = 1, x' = y, y' = mu (1 - x^2) y - x, X0 = [1.25, 1.55] x
+//   [2.35, 2.45], T = 7, property y < 2.75 throughout; width = the largest y
+//   bound reached. Automatic subdivision (integration/subdivision.hpp; counters
+//   pieces, attempts), one thread, and /threads:2. /no-split: one enclosure of
+//   the whole set (not verified, as DynIbex's). DynIbex: a hand-made 8 x 4
+//   split, 18.1 s, max y 2.689.
+// LOVO21 and VDP use second-order forms (QuadraticForm) and RK4 at 1e-8; the
+// variants show the affine forms and Heun. Soundness: sampled solutions inside
+// (tests/integration/test_subdivision.cpp).
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "tubewatch/core/error.hpp"
+#include "tubewatch/integration/reference_fields.hpp"
+#include "tubewatch/integration/subdivision.hpp"
+#include "tubewatch/integration/validated_integrator.hpp"
+
+using namespace tubewatch;
+
+namespace {
+
+struct VanDerPolMu1 {
+  template <class T>
+  void operator()(const T&, std::span<const T> x, std::span<const T>, std::span<T> dx) const {
+    dx[0] = x[1];
+    dx[1] = (1.0 - x[0] * x[0]) * x[1] - x[0];
+  }
+};
+
+template <class State>
+void BM_ArchLovo(benchmark::State& st, IntegrationMethod method, double tol, std::size_t symbols) {
+  InitialValueProblem p;
+  p.initial_state = {Interval(1.288, 1.312), Interval(1.0)};
+  IntegratorSettings s;
+  s.method = method;
+  s.abs_tolerance = tol;
+  s.max_noise_symbols = symbols;
+  double area = -1.0, steps = 0.0;
+  bool ok = false;
+  for (auto _ : st) {
+    try {
+      const Tube t = integrate<State>(reference_fields::LotkaVolterra{}, p, 3.64, s);
+      const auto box = t.final_box();
+      area = box[0].diam() * box[1].diam();
+      steps = static_cast<double>(t.steps().size());
+      ok = true;
+    } catch (const ValidationError&) {
+      ok = false;
+    }
+  }
+  st.counters["verified"] = ok ? 1.0 : 0.0;
+  st.counters["width"] = area;
+  st.counters["steps"] = steps;
+}
+
+template <class State>
+void BM_ArchVdp(benchmark::State& st, IntegrationMethod method, double tol) {
+  InitialValueProblem p;
+  p.initial_state = {Interval(1.25, 1.55), Interval(2.35, 2.45)};
+  IntegratorSettings s;
+  s.method = method;
+  s.abs_tolerance = tol;
+  double y_max = -1.0, reached = 0.0;
+  bool ok = false;
+  for (auto _ : st) {
+    y_max = -1.0;
+    reached = 0.0;
+    try {
+      const Tube t = integrate<State>(VanDerPolMu1{}, p, 7.0, s);
+      for (const auto& step : t.steps()) y_max = std::max(y_max, step.enclosure[1].ub());
+      reached = 7.0;
+      ok = y_max < 2.75;
+    } catch (const ValidationError&) {
+      ok = false;
+    }
+  }
+  st.counters["verified"] = ok ? 1.0 : 0.0;
+  st.counters["width"] = y_max;
+  st.counters["reached_t"] = reached;
+}
+
+// The largest upper bound of component i over the tube's step enclosures.
+double max_ub(const Tube& t, std::size_t i) {
+  double m = -std::numeric_limits<double>::infinity();
+  for (const auto& step : t.steps()) m = std::max(m, step.enclosure[i].ub());
+  return m;
+}
+
+template <class State>
+void BM_ArchVdpSplit(benchmark::State& st, IntegrationMethod method, double tol, unsigned threads) {
+  InitialValueProblem p;
+  p.initial_state = {Interval(1.25, 1.55), Interval(2.35, 2.45)};
+  IntegratorSettings s;
+  s.method = method;
+  s.abs_tolerance = tol;
+  SubdivisionSettings sub;
+  sub.threads = threads;
+  sub.max_depth = 8;
+  sub.accept = [](const Tube& t) { return max_ub(t, 1) < 2.75; };
+  double y_max = -1.0, pieces = 0.0, attempts = 0.0;
+  bool ok = false;
+  for (auto _ : st) {
+    const SubdividedTube r = integrate_subdivided<State>(VanDerPolMu1{}, p, 7.0, s, sub);
+    ok = r.complete();
+    y_max = -1.0;
+    for (const SubdivisionPiece& piece : r.pieces) y_max = std::max(y_max, max_ub(piece.tube, 1));
+    pieces = static_cast<double>(r.pieces.size());
+    attempts = static_cast<double>(r.attempts);
+  }
+  st.counters["verified"] = ok ? 1.0 : 0.0;
+  st.counters["width"] = y_max;
+  st.counters["pieces"] = pieces;
+  st.counters["attempts"] = attempts;
+}
+
+}  // namespace
+
+namespace {
+// Arch/<problem> is the configuration of the table (docs/integration.md); the
+// variants after it show what each choice buys.
+const bool kRegistered = [] {
+  using M = IntegrationMethod;
+  auto lovo = [](const char* name, bool quadratic, M method, double tol) {
+    if (quadratic) {
+      benchmark::RegisterBenchmark(name, [=](benchmark::State& st) { BM_ArchLovo<QuadraticForm>(st, method, tol, 8); })
+          ->Unit(benchmark::kMillisecond);
+    } else {
+      benchmark::RegisterBenchmark(name, [=](benchmark::State& st) { BM_ArchLovo<AffineForm>(st, method, tol, 8); })
+          ->Unit(benchmark::kMillisecond);
+    }
+  };
+  lovo("Arch/LOVO21", true, M::kRk4, 1e-8);
+  lovo("Arch/LOVO21/affine/heun/1e-6", false, M::kHeun, 1e-6);
+  lovo("Arch/LOVO21/affine/rk4/1e-8", false, M::kRk4, 1e-8);
+  lovo("Arch/LOVO21/quadratic/heun/1e-6", true, M::kHeun, 1e-6);
+  benchmark::RegisterBenchmark("Arch/VDP", [](benchmark::State& st) { BM_ArchVdpSplit<QuadraticForm>(st, M::kRk4, 1e-8, 1); })
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark("Arch/VDP/threads:2", [](benchmark::State& st) { BM_ArchVdpSplit<QuadraticForm>(st, M::kRk4, 1e-8, 2); })
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark("Arch/VDP/no-split", [](benchmark::State& st) { BM_ArchVdp<QuadraticForm>(st, M::kRk4, 1e-8); })
+      ->Unit(benchmark::kMillisecond);
+  return true;
+}();
+}  // namespace

@@ -1,0 +1,102 @@
+// Automatic subdivision (integration/subdivision.hpp; issue 17): the ARCH-COMP
+// Van der Pol problem, which one enclosure of the whole initial set cannot
+// verify, is verified by bisection; sampled solutions from every piece stay in
+// that piece's tube; the pieces cover the initial set; the result does not depend
+// on the number of threads; a depth limit that is too low says incomplete.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <limits>
+
+#include "reference_solutions.hpp"
+#include "tubewatch/integration/reference_fields.hpp"
+#include "tubewatch/integration/subdivision.hpp"
+
+using namespace tubewatch;
+
+namespace {
+
+struct VanDerPolMu1 {
+  template <class T>
+  void operator()(const T&, std::span<const T> x, std::span<const T>, std::span<T> dx) const {
+    dx[0] = x[1];
+    dx[1] = (1.0 - x[0] * x[0]) * x[1] - x[0];
+  }
+};
+
+double max_ub(const Tube& t, std::size_t i) {
+  double m = -std::numeric_limits<double>::infinity();
+  for (const auto& step : t.steps()) m = std::max(m, step.enclosure[i].ub());
+  return m;
+}
+
+InitialValueProblem arch_vdp() {
+  InitialValueProblem p;
+  p.initial_state = {Interval(1.25, 1.55), Interval(2.35, 2.45)};
+  return p;
+}
+
+SubdivisionSettings below_2_75(unsigned threads) {
+  SubdivisionSettings s;
+  s.threads = threads;
+  s.max_depth = 8;
+  s.accept = [](const Tube& t) { return max_ub(t, 1) < 2.75; };
+  return s;
+}
+
+IntegratorSettings rk4() {
+  IntegratorSettings s;
+  s.method = IntegrationMethod::kRk4;
+  s.abs_tolerance = 1e-8;
+  return s;
+}
+
+TEST(Subdivision, VerifiesTheArchVanDerPolAndEveryPieceHoldsItsSamples) {
+  const InitialValueProblem p = arch_vdp();
+  // One enclosure of the whole set does not get through (as DynIbex's does not).
+  EXPECT_THROW((void)integrate<QuadraticForm>(VanDerPolMu1{}, p, 7.0, rk4()), ValidationError);
+  const SubdividedTube r = integrate_subdivided<QuadraticForm>(VanDerPolMu1{}, p, 7.0, rk4(), below_2_75(1));
+  ASSERT_TRUE(r.complete());
+  EXPECT_GT(r.pieces.size(), 1u);
+  // The pieces cover the initial set: their areas add up to its area (bisections
+  // at a double, no gap and no overlap but the shared faces).
+  double area = 0.0;
+  for (const SubdivisionPiece& piece : r.pieces) {
+    area += piece.problem.initial_state[0].diam() * piece.problem.initial_state[1].diam();
+    EXPECT_LT(max_ub(piece.tube, 1), 2.75);
+    const auto rep = test::check_samples(VanDerPolMu1{}, piece.tube, test::sample_problems(piece.problem, 20, 7 + piece.path, 7.0));
+    EXPECT_EQ(rep.escapes, 0u) << rep.first;
+  }
+  EXPECT_NEAR(area, 0.3 * 0.1, 1e-12);
+}
+
+TEST(Subdivision, TheSameResultWithTwoThreads) {
+  const SubdividedTube one = integrate_subdivided<QuadraticForm>(VanDerPolMu1{}, arch_vdp(), 7.0, rk4(), below_2_75(1));
+  const SubdividedTube two = integrate_subdivided<QuadraticForm>(VanDerPolMu1{}, arch_vdp(), 7.0, rk4(), below_2_75(2));
+  ASSERT_EQ(one.pieces.size(), two.pieces.size());
+  for (std::size_t k = 0; k < one.pieces.size(); ++k) {
+    EXPECT_EQ(one.pieces[k].path, two.pieces[k].path);
+    EXPECT_EQ(one.pieces[k].tube.final_box()[1].ub(), two.pieces[k].tube.final_box()[1].ub());
+  }
+}
+
+TEST(Subdivision, ADepthLimitTooLowIsIncomplete) {
+  SubdivisionSettings s = below_2_75(1);
+  s.max_depth = 1;
+  const SubdividedTube r = integrate_subdivided<QuadraticForm>(VanDerPolMu1{}, arch_vdp(), 7.0, rk4(), s);
+  EXPECT_FALSE(r.complete());
+  EXPECT_FALSE(r.failed.empty());
+}
+
+// LOVO21 (no split needed): sampled solutions inside, and the area the benchmark reports.
+TEST(ArchLovo21, SampledSolutionsStayInTheTube) {
+  InitialValueProblem p;
+  p.initial_state = {Interval(1.288, 1.312), Interval(1.0)};
+  const Tube t = integrate<QuadraticForm>(reference_fields::LotkaVolterra{}, p, 3.64, rk4());
+  const auto rep = test::check_samples(reference_fields::LotkaVolterra{}, t, test::sample_problems(p, 200, 21, 3.64));
+  EXPECT_EQ(rep.escapes, 0u) << rep.first;
+  const auto box = t.final_box();
+  EXPECT_LT(box[0].diam() * box[1].diam(), 3.0e-5);  // DynIbex's best: 3.07e-5
+}
+
+}  // namespace
