@@ -13,6 +13,10 @@
 //   pieces, attempts), one thread, and /threads:2. /no-split: one enclosure of
 //   the whole set (not verified, as DynIbex's). DynIbex: a hand-made 8 x 4
 //   split, 18.1 s, max y 2.689.
+// Arch/LALO20/W{0.01,0.05,0.1}: Laub-Loomis, 7-D, X0 = centre +- W, T = 20,
+//   property x4 < 4.5 (W = 0.1: < 5); width = the width of x4 at T (counter
+//   x4_max: its largest bound). DynIbex: W = 0.01 tuned RK4 9.21 s, width 0.0154;
+//   W = 0.05 tuned RK4 12.5 s, 0.741; W = 0.1 not verified.
 // LOVO21 and VDP use second-order forms (QuadraticForm) and RK4 at 1e-8; the
 // variants show the affine forms and Heun. Soundness: sampled solutions inside
 // (tests/integration/test_subdivision.cpp).
@@ -92,6 +96,19 @@ void BM_ArchVdp(benchmark::State& st, IntegrationMethod method, double tol) {
   st.counters["reached_t"] = reached;
 }
 
+struct LaubLoomis {
+  template <class T>
+  void operator()(const T&, std::span<const T> x, std::span<const T>, std::span<T> dx) const {
+    dx[0] = 1.4 * x[2] - 0.9 * x[0];
+    dx[1] = 2.5 * x[4] - 1.5 * x[1];
+    dx[2] = 0.6 * x[6] - 0.8 * (x[1] * x[2]);
+    dx[3] = 2.0 - 1.3 * (x[2] * x[3]);
+    dx[4] = 0.7 * x[0] - x[3] * x[4];
+    dx[5] = 0.3 * x[0] - 3.1 * x[5];
+    dx[6] = 1.8 * x[5] - 1.5 * (x[1] * x[6]);
+  }
+};
+
 // The largest upper bound of component i over the tube's step enclosures.
 double max_ub(const Tube& t, std::size_t i) {
   double m = -std::numeric_limits<double>::infinity();
@@ -126,6 +143,36 @@ void BM_ArchVdpSplit(benchmark::State& st, IntegrationMethod method, double tol,
   st.counters["attempts"] = attempts;
 }
 
+template <class State>
+void BM_ArchLalo(benchmark::State& st, double W, IntegrationMethod method, double tol, std::size_t symbols) {
+  InitialValueProblem p;
+  const double c[7] = {1.2, 1.05, 1.5, 2.4, 1.0, 0.1, 0.45};
+  for (double ci : c) p.initial_state.push_back(Interval(ci - W, ci + W));
+  IntegratorSettings s;
+  s.method = method;
+  s.abs_tolerance = tol;
+  s.max_noise_symbols = symbols;
+  const double bound = W > 0.075 ? 5.0 : 4.5;
+  double width = -1.0, x4 = -1.0, steps = 0.0;
+  bool ok = false;
+  for (auto _ : st) {
+    try {
+      const Tube t = integrate<State>(LaubLoomis{}, p, 20.0, s);
+      width = t.final_box()[3].diam();
+      x4 = max_ub(t, 3);
+      steps = static_cast<double>(t.steps().size());
+      ok = x4 < bound;
+    } catch (const ValidationError&) {
+      ok = false;
+      width = x4 = -1.0;
+    }
+  }
+  st.counters["verified"] = ok ? 1.0 : 0.0;
+  st.counters["width"] = width;
+  st.counters["x4_max"] = x4;
+  st.counters["steps"] = steps;
+}
+
 }  // namespace
 
 namespace {
@@ -154,6 +201,15 @@ const bool kRegistered = [] {
       ->UseRealTime();
   benchmark::RegisterBenchmark("Arch/VDP/no-split", [](benchmark::State& st) { BM_ArchVdp<QuadraticForm>(st, M::kRk4, 1e-8); })
       ->Unit(benchmark::kMillisecond);
+  // LALO20: the affine forms (16 symbols a component) get W = 0.01 through,
+  // 50x wider than DynIbex at T (no preconditioning against wrapping yet); the
+  // second-order forms and the wider sets fail (verified = 0).
+  for (double W : {0.01, 0.05, 0.1}) {
+    const std::string w = W == 0.01 ? "W0.01" : (W == 0.05 ? "W0.05" : "W0.1");
+    benchmark::RegisterBenchmark(("Arch/LALO20/" + w).c_str(),
+                                 [W](benchmark::State& st) { BM_ArchLalo<AffineForm>(st, W, M::kRk4, 1e-8, 16); })
+        ->Unit(benchmark::kMillisecond);
+  }
   return true;
 }();
 }  // namespace
