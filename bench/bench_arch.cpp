@@ -36,13 +36,6 @@ using namespace tubewatch;
 
 namespace {
 
-struct VanDerPolMu1 {
-  template <class T>
-  void operator()(const T&, std::span<const T> x, std::span<const T>, std::span<T> dx) const {
-    dx[0] = x[1];
-    dx[1] = (1.0 - x[0] * x[0]) * x[1] - x[0];
-  }
-};
 
 template <class State>
 void BM_ArchLovo(benchmark::State& st, IntegrationMethod method, double tol, std::size_t symbols) {
@@ -74,6 +67,7 @@ template <class State>
 void BM_ArchVdp(benchmark::State& st, IntegrationMethod method, double tol) {
   InitialValueProblem p;
   p.initial_state = {Interval(1.25, 1.55), Interval(2.35, 2.45)};
+  p.parameters = {Interval(1.0)};  // mu = 1 (a point: never split)
   IntegratorSettings s;
   s.method = method;
   s.abs_tolerance = tol;
@@ -83,8 +77,8 @@ void BM_ArchVdp(benchmark::State& st, IntegrationMethod method, double tol) {
     y_max = -1.0;
     reached = 0.0;
     try {
-      const Tube t = integrate<State>(VanDerPolMu1{}, p, 7.0, s);
-      for (const auto& step : t.steps()) y_max = std::max(y_max, step.enclosure[1].ub());
+      const Tube t = integrate<State>(reference_fields::VanDerPol{}, p, 7.0, s);
+      y_max = t.hull()[1].ub();
       reached = 7.0;
       ok = y_max < 2.75;
     } catch (const ValidationError&) {
@@ -109,31 +103,26 @@ struct LaubLoomis {
   }
 };
 
-// The largest upper bound of component i over the tube's step enclosures.
-double max_ub(const Tube& t, std::size_t i) {
-  double m = -std::numeric_limits<double>::infinity();
-  for (const auto& step : t.steps()) m = std::max(m, step.enclosure[i].ub());
-  return m;
-}
 
 template <class State>
 void BM_ArchVdpSplit(benchmark::State& st, IntegrationMethod method, double tol, unsigned threads) {
   InitialValueProblem p;
   p.initial_state = {Interval(1.25, 1.55), Interval(2.35, 2.45)};
+  p.parameters = {Interval(1.0)};  // mu = 1 (a point: never split)
   IntegratorSettings s;
   s.method = method;
   s.abs_tolerance = tol;
   SubdivisionSettings sub;
   sub.threads = threads;
   sub.max_depth = 8;
-  sub.accept = [](const Tube& t) { return max_ub(t, 1) < 2.75; };
+  sub.accept = [](const Tube& t) { return t.hull()[1].ub() < 2.75; };
   double y_max = -1.0, pieces = 0.0, attempts = 0.0;
   bool ok = false;
   for (auto _ : st) {
-    const SubdividedTube r = integrate_subdivided<State>(VanDerPolMu1{}, p, 7.0, s, sub);
+    const SubdividedTube r = integrate_subdivided<State>(reference_fields::VanDerPol{}, p, 7.0, s, sub);
     ok = r.complete();
     y_max = -1.0;
-    for (const SubdivisionPiece& piece : r.pieces) y_max = std::max(y_max, max_ub(piece.tube, 1));
+    for (const SubdivisionPiece& piece : r.pieces) y_max = std::max(y_max, piece.tube.hull()[1].ub());
     pieces = static_cast<double>(r.pieces.size());
     attempts = static_cast<double>(r.attempts);
   }
@@ -159,7 +148,7 @@ void BM_ArchLalo(benchmark::State& st, double W, IntegrationMethod method, doubl
     try {
       const Tube t = integrate<State>(LaubLoomis{}, p, 20.0, s);
       width = t.final_box()[3].diam();
-      x4 = max_ub(t, 3);
+      x4 = t.hull()[3].ub();
       steps = static_cast<double>(t.steps().size());
       ok = x4 < bound;
     } catch (const ValidationError&) {

@@ -16,23 +16,12 @@ using namespace tubewatch;
 
 namespace {
 
-struct VanDerPolMu1 {
-  template <class T>
-  void operator()(const T&, std::span<const T> x, std::span<const T>, std::span<T> dx) const {
-    dx[0] = x[1];
-    dx[1] = (1.0 - x[0] * x[0]) * x[1] - x[0];
-  }
-};
 
-double max_ub(const Tube& t, std::size_t i) {
-  double m = -std::numeric_limits<double>::infinity();
-  for (const auto& step : t.steps()) m = std::max(m, step.enclosure[i].ub());
-  return m;
-}
 
 InitialValueProblem arch_vdp() {
   InitialValueProblem p;
   p.initial_state = {Interval(1.25, 1.55), Interval(2.35, 2.45)};
+  p.parameters = {Interval(1.0)};  // mu = 1 (a point: never split)
   return p;
 }
 
@@ -40,7 +29,7 @@ SubdivisionSettings below_2_75(unsigned threads) {
   SubdivisionSettings s;
   s.threads = threads;
   s.max_depth = 8;
-  s.accept = [](const Tube& t) { return max_ub(t, 1) < 2.75; };
+  s.accept = [](const Tube& t) { return t.hull()[1].ub() < 2.75; };
   return s;
 }
 
@@ -54,8 +43,8 @@ IntegratorSettings rk4() {
 TEST(Subdivision, VerifiesTheArchVanDerPolAndEveryPieceHoldsItsSamples) {
   const InitialValueProblem p = arch_vdp();
   // One enclosure of the whole set does not get through (as DynIbex's does not).
-  EXPECT_THROW((void)integrate<QuadraticForm>(VanDerPolMu1{}, p, 7.0, rk4()), ValidationError);
-  const SubdividedTube r = integrate_subdivided<QuadraticForm>(VanDerPolMu1{}, p, 7.0, rk4(), below_2_75(1));
+  EXPECT_THROW((void)integrate<QuadraticForm>(reference_fields::VanDerPol{}, p, 7.0, rk4()), ValidationError);
+  const SubdividedTube r = integrate_subdivided<QuadraticForm>(reference_fields::VanDerPol{}, p, 7.0, rk4(), below_2_75(1));
   ASSERT_TRUE(r.complete());
   EXPECT_GT(r.pieces.size(), 1u);
   // The pieces cover the initial set: their areas add up to its area (bisections
@@ -63,16 +52,16 @@ TEST(Subdivision, VerifiesTheArchVanDerPolAndEveryPieceHoldsItsSamples) {
   double area = 0.0;
   for (const SubdivisionPiece& piece : r.pieces) {
     area += piece.problem.initial_state[0].diam() * piece.problem.initial_state[1].diam();
-    EXPECT_LT(max_ub(piece.tube, 1), 2.75);
-    const auto rep = test::check_samples(VanDerPolMu1{}, piece.tube, test::sample_problems(piece.problem, 20, 7 + piece.path, 7.0));
+    EXPECT_LT(piece.tube.hull()[1].ub(), 2.75);
+    const auto rep = test::check_samples(reference_fields::VanDerPol{}, piece.tube, test::sample_problems(piece.problem, 20, 7 + piece.path, 7.0));
     EXPECT_EQ(rep.escapes, 0u) << rep.first;
   }
   EXPECT_NEAR(area, 0.3 * 0.1, 1e-12);
 }
 
 TEST(Subdivision, TheSameResultWithTwoThreads) {
-  const SubdividedTube one = integrate_subdivided<QuadraticForm>(VanDerPolMu1{}, arch_vdp(), 7.0, rk4(), below_2_75(1));
-  const SubdividedTube two = integrate_subdivided<QuadraticForm>(VanDerPolMu1{}, arch_vdp(), 7.0, rk4(), below_2_75(2));
+  const SubdividedTube one = integrate_subdivided<QuadraticForm>(reference_fields::VanDerPol{}, arch_vdp(), 7.0, rk4(), below_2_75(1));
+  const SubdividedTube two = integrate_subdivided<QuadraticForm>(reference_fields::VanDerPol{}, arch_vdp(), 7.0, rk4(), below_2_75(2));
   ASSERT_EQ(one.pieces.size(), two.pieces.size());
   for (std::size_t k = 0; k < one.pieces.size(); ++k) {
     EXPECT_EQ(one.pieces[k].path, two.pieces[k].path);
@@ -83,7 +72,7 @@ TEST(Subdivision, TheSameResultWithTwoThreads) {
 TEST(Subdivision, ADepthLimitTooLowIsIncomplete) {
   SubdivisionSettings s = below_2_75(1);
   s.max_depth = 1;
-  const SubdividedTube r = integrate_subdivided<QuadraticForm>(VanDerPolMu1{}, arch_vdp(), 7.0, rk4(), s);
+  const SubdividedTube r = integrate_subdivided<QuadraticForm>(reference_fields::VanDerPol{}, arch_vdp(), 7.0, rk4(), s);
   EXPECT_FALSE(r.complete());
   EXPECT_FALSE(r.failed.empty());
 }
