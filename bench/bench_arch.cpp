@@ -63,14 +63,25 @@ void BM_ArchLovo(benchmark::State& st, IntegrationMethod method, double tol, std
   st.counters["steps"] = steps;
 }
 
-template <class State>
-void BM_ArchVdp(benchmark::State& st, IntegrationMethod method, double tol) {
+// The ARCH Van der Pol problem (mu = 1, a point parameter: never split) and the
+// integrator settings of a case.
+InitialValueProblem arch_vdp() {
   InitialValueProblem p;
   p.initial_state = {Interval(1.25, 1.55), Interval(2.35, 2.45)};
-  p.parameters = {Interval(1.0)};  // mu = 1 (a point: never split)
+  p.parameters = {Interval(1.0)};
+  return p;
+}
+IntegratorSettings arch_settings(IntegrationMethod method, double tol) {
   IntegratorSettings s;
   s.method = method;
   s.abs_tolerance = tol;
+  return s;
+}
+
+template <class State>
+void BM_ArchVdp(benchmark::State& st, IntegrationMethod method, double tol) {
+  const InitialValueProblem p = arch_vdp();
+  const IntegratorSettings s = arch_settings(method, tol);
   double y_max = -1.0, reached = 0.0;
   bool ok = false;
   for (auto _ : st) {
@@ -103,15 +114,10 @@ struct LaubLoomis {
   }
 };
 
-
 template <class State>
 void BM_ArchVdpSplit(benchmark::State& st, IntegrationMethod method, double tol, unsigned threads) {
-  InitialValueProblem p;
-  p.initial_state = {Interval(1.25, 1.55), Interval(2.35, 2.45)};
-  p.parameters = {Interval(1.0)};  // mu = 1 (a point: never split)
-  IntegratorSettings s;
-  s.method = method;
-  s.abs_tolerance = tol;
+  const InitialValueProblem p = arch_vdp();
+  const IntegratorSettings s = arch_settings(method, tol);
   SubdivisionSettings sub;
   sub.threads = threads;
   sub.max_depth = 8;
