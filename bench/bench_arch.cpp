@@ -17,6 +17,10 @@
 //   property x4 < 4.5 (W = 0.1: < 5); width = the width of x4 at T (counter
 //   x4_max: its largest bound). DynIbex: W = 0.01 tuned RK4 9.21 s, width 0.0154;
 //   W = 0.05 tuned RK4 12.5 s, 0.741; W = 0.1 not verified.
+// Arch/ROBE21/{1,2,3}: Robertson, stiff, (beta, gamma) = (1e2, 1e3), (1e3, 1e5),
+//   (1e3, 1e7), X0 = (1, 0, 0), T = 40; width = that of x + y + z at T, from the
+//   final box (the sum of its widths: an upper bound). Affine forms, RK4, tol 1e-8.
+//   DynIbex: case 1 tuned Heun (h0 = 1e-5) 40 s, width 4.6e-3; case 2 538 s, 0.099.
 // LOVO21 and VDP use second-order forms (QuadraticForm) and RK4 at 1e-8; the
 // variants show the affine forms and Heun. Soundness: sampled solutions inside
 // (tests/integration/test_subdivision.cpp).
@@ -60,6 +64,33 @@ void BM_ArchLovo(benchmark::State& st, IntegrationMethod method, double tol, std
   }
   st.counters["verified"] = ok ? 1.0 : 0.0;
   st.counters["width"] = area;
+  st.counters["steps"] = steps;
+}
+
+
+template <class State>
+void BM_ArchRobertson(benchmark::State& st, double beta, double gamma, IntegrationMethod method, double tol) {
+  InitialValueProblem p;
+  p.initial_state = {Interval(1.0), Interval(0.0), Interval(0.0)};
+  p.parameters = {Interval(beta), Interval(gamma)};
+  IntegratorSettings s;
+  s.method = method;
+  s.abs_tolerance = tol;
+  double width = -1.0, steps = 0.0;
+  bool ok = false;
+  for (auto _ : st) {
+    try {
+      const Tube t = integrate<State>(reference_fields::Robertson{}, p, 40.0, s);
+      const auto& b = t.final_box();
+      width = b[0].diam() + b[1].diam() + b[2].diam();  // of x + y + z, from the box (an upper bound)
+      steps = static_cast<double>(t.steps().size());
+      ok = true;
+    } catch (const ValidationError&) {
+      ok = false;
+    }
+  }
+  st.counters["verified"] = ok ? 1.0 : 0.0;
+  st.counters["width"] = width;
   st.counters["steps"] = steps;
 }
 
@@ -205,6 +236,14 @@ const bool kRegistered = [] {
                                  [W](benchmark::State& st) { BM_ArchLalo<AffineForm>(st, W, M::kRk4, 1e-8, 16); })
         ->Unit(benchmark::kMillisecond);
   }
+  benchmark::RegisterBenchmark("Arch/ROBE21/1", [](benchmark::State& st) { BM_ArchRobertson<AffineForm>(st, 1e2, 1e3, M::kRk4, 1e-8); })
+      ->Unit(benchmark::kMillisecond)->Iterations(1);
+  benchmark::RegisterBenchmark("Arch/ROBE21/2", [](benchmark::State& st) { BM_ArchRobertson<AffineForm>(st, 1e3, 1e5, M::kRk4, 1e-8); })
+      ->Unit(benchmark::kMillisecond)->Iterations(1);
+  benchmark::RegisterBenchmark("Arch/ROBE21/3", [](benchmark::State& st) { BM_ArchRobertson<AffineForm>(st, 1e3, 1e7, M::kRk4, 1e-8); })
+      ->Unit(benchmark::kMillisecond)->Iterations(1);
+  benchmark::RegisterBenchmark("Arch/ROBE21/1/affine/heun/1e-6", [](benchmark::State& st) { BM_ArchRobertson<AffineForm>(st, 1e2, 1e3, M::kHeun, 1e-6); })
+      ->Unit(benchmark::kMillisecond)->Iterations(1);
   return true;
 }();
 }  // namespace

@@ -3,6 +3,7 @@
 // verify, is verified by bisection; sampled solutions from every piece stay in
 // that piece's tube; the pieces cover the initial set; the result does not depend
 // on the number of threads; a depth limit that is too low says incomplete.
+// (The other ARCH problems' oracles: test_arch_oracles.cpp.)
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -75,17 +76,6 @@ TEST(Subdivision, ADepthLimitTooLowIsIncomplete) {
   const SubdividedTube r = integrate_subdivided<QuadraticForm>(reference_fields::VanDerPol{}, arch_vdp(), 7.0, rk4(), s);
   EXPECT_FALSE(r.complete());
   EXPECT_FALSE(r.failed.empty());
-}
-
-// LOVO21 (no split needed): sampled solutions inside, and the area the benchmark reports.
-TEST(ArchLovo21, SampledSolutionsStayInTheTube) {
-  InitialValueProblem p;
-  p.initial_state = {Interval(1.288, 1.312), Interval(1.0)};
-  const Tube t = integrate<QuadraticForm>(reference_fields::LotkaVolterra{}, p, 3.64, rk4());
-  const auto rep = test::check_samples(reference_fields::LotkaVolterra{}, t, test::sample_problems(p, 200, 21, 3.64));
-  EXPECT_EQ(rep.escapes, 0u) << rep.first;
-  const auto box = t.final_box();
-  EXPECT_LT(box[0].diam() * box[1].diam(), 3.0e-5);  // DynIbex's best: 3.07e-5
 }
 
 }  // namespace

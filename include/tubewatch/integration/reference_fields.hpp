@@ -47,4 +47,17 @@ struct LotkaVolterra {
   }
 };
 
+/// Robertson's chemical reaction (stiff; ARCH-COMP ROBE21): x' = -0.4x + beta y z,
+/// y' = 0.4x - beta y z - gamma y^2, z' = gamma y^2, beta = p[0], gamma = p[1].
+struct Robertson {
+  template <class T>
+  void operator()(const T&, std::span<const T> x, std::span<const T> p, std::span<T> dx) const {
+    const T byz = p[0] * (x[1] * x[2]);
+    const T gy2 = p[1] * (x[1] * x[1]);
+    dx[0] = -0.4 * x[0] + byz;
+    dx[1] = 0.4 * x[0] - byz - gy2;
+    dx[2] = gy2;
+  }
+};
+
 }  // namespace tubewatch::reference_fields
