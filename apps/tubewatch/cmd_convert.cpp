@@ -1,9 +1,7 @@
 // `tubewatch convert`: any flight log tubewatch reads (tubewatch CSV, the authors'
 // command.txt, a PX4 ULog file) to tubewatch CSV, with what the conversion kept
 // and left out.
-#include <fstream>
 #include <iostream>
-#include <iterator>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -11,7 +9,6 @@
 #include "command.hpp"
 #include "tubewatch/io/flight_log_csv.hpp"
 #include "tubewatch/io/px4_flight_log.hpp"
-#include "tubewatch/io/ulog.hpp"
 
 namespace tubewatch::cli {
 namespace {
@@ -23,18 +20,10 @@ struct ConvertOptions {
   bool json = false;
 };
 
-bool file_is_ulog(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::vector<std::uint8_t> head(7, 0);
-  in.read(reinterpret_cast<char*>(head.data()), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<std::size_t>(in.gcount()));
-  return is_ulog(head);
-}
-
 void run_convert(const ConvertOptions& o) {
-  const bool ulog = file_is_ulog(o.log);
   Px4Conversion rep;
-  const FlightLog log = ulog ? read_px4_flight_log(o.log, &rep) : read_flight_log(o.log);
+  const FlightLog log = read_flight_log(o.log, &rep);
+  const bool ulog = !rep.command_topic.empty();  // set only for a PX4 ULog file
   write_flight_log(o.out, log, o.format == "authors" ? LogFormat::kAuthorsCommandTxt : LogFormat::kTubewatchCsv);
   const double duration = log.samples.back().t - log.samples.front().t;
   if (o.json) {

@@ -1,11 +1,13 @@
 // Flight log CSV reader and writer (formats in flight_log_csv.hpp).
 #include "tubewatch/io/flight_log_csv.hpp"
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
 #include <fstream>
 #include <istream>
+#include <iterator>
 #include <limits>
 #include <optional>
 #include <ostream>
@@ -246,17 +248,22 @@ FlightLog read_flight_log(std::istream& in, const std::string& source_name) {
   return Reader(in, source_name).read();
 }
 
-FlightLog read_flight_log(const std::filesystem::path& file) {
+FlightLog read_flight_log(const std::filesystem::path& file) { return read_flight_log(file, nullptr); }
+
+FlightLog read_flight_log(const std::filesystem::path& file, Px4Conversion* px4_report) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError({file.string(), 0, ""}, "cannot open the flight log");
-  // A PX4 ULog file (its magic bytes) goes to the ULog reader (px4_flight_log.hpp).
-  std::vector<std::uint8_t> head(7, 0);
-  in.read(reinterpret_cast<char*>(head.data()), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<std::size_t>(in.gcount()));
-  if (is_ulog(head)) return read_px4_flight_log(file);
-  in.clear();
-  in.seekg(0);
-  return read_flight_log(in, file.string());
+  // Read whole (a pipe such as /dev/stdin cannot be rewound after a look at its
+  // first bytes); a PX4 ULog file (its magic bytes) goes to the ULog reader
+  // (px4_flight_log.hpp), anything else to the CSV reader.
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw InputError({file.string(), 0, ""}, "read error");
+  const std::vector<std::uint8_t> head(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(std::min<std::size_t>(text.size(), 7)));
+  if (is_ulog(head)) {
+    return px4_flight_log(parse_ulog(std::vector<std::uint8_t>(text.begin(), text.end()), file.string()), px4_report);
+  }
+  std::istringstream csv(std::move(text));
+  return read_flight_log(csv, file.string());
 }
 
 void write_flight_log(std::ostream& out, const FlightLog& log, LogFormat format) {

@@ -241,8 +241,8 @@ TEST(UlogShared, TheRealHopIsItsAirbornePartInENU) {
   EXPECT_EQ(read_flight_log(f).samples.size(), log.samples.size());
 }
 
-// Through the CLI: convert writes a CSV that reads back the same; a truncated ULog
-// is refused with its byte offset.
+// Through the CLI: convert writes a CSV that reads back the same, from a file or a
+// pipe; a truncated ULog is refused with its byte offset.
 TEST(UlogShared, TheCliConvertsAndRefusesATruncatedLog) {
   TW_REQUIRE_SHARED(f, "data/px4-ulog/sample_px4_events.ulg");
   const fs::path dir = test::cli_temp_dir("ulog");
@@ -252,6 +252,11 @@ TEST(UlogShared, TheCliConvertsAndRefusesATruncatedLog) {
   EXPECT_EQ(read_flight_log(out).samples.size(), read_px4_flight_log(f).samples.size());
   r = test::run_tubewatch("monitor --log '" + f.string() + "' --horizons 1", dir);
   EXPECT_EQ(r.status, 0) << r.err;
+  // From a pipe (read once: a pipe cannot be rewound after a look at its magic).
+  const fs::path piped = dir / "piped.csv";
+  r = test::run_tubewatch("convert --log /dev/stdin --out '" + piped.string() + "' < '" + f.string() + "'", dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(read_flight_log(piped).samples.size(), read_flight_log(out).samples.size());
   Bytes bytes = read_bytes(f);
   bytes.resize(bytes.size() / 2 + 1);
   const fs::path cut = dir / "cut.ulg";

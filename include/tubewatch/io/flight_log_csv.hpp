@@ -36,6 +36,12 @@ namespace tubewatch {
 /// offset) on a missing file or any bad row.
 FlightLog read_flight_log(const std::filesystem::path& file);
 
+struct Px4Conversion;  // px4_flight_log.hpp
+/// The same, and for a PX4 ULog file what the conversion kept and left out in
+/// *px4_report (when given; untouched for a CSV log). The file is read once, so
+/// a pipe (/dev/stdin) works too.
+FlightLog read_flight_log(const std::filesystem::path& file, Px4Conversion* px4_report);
+
 /// Reads a flight log from a stream; `source_name` is used in error messages and
 /// stored in FlightLog::source. Throws InputError like the file version.
 FlightLog read_flight_log(std::istream& in, const std::string& source_name);
