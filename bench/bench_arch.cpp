@@ -30,6 +30,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include "tubewatch/core/error.hpp"
 #include "tubewatch/integration/reference_fields.hpp"
@@ -40,96 +41,80 @@ using namespace tubewatch;
 
 namespace {
 
+IntegratorSettings arch_settings(IntegrationMethod method, double tol, std::size_t symbols = 8) {
+  IntegratorSettings s;
+  s.method = method;
+  s.abs_tolerance = tol;
+  s.max_noise_symbols = symbols;
+  return s;
+}
+
+// A case of one tube: integrates in the benchmark loop and sets the counters
+// verified, width and steps. `measure(tube, st)` returns {verified, width} and may
+// set counters of its own; a ValidationError (the integration could not be
+// validated) calls it with a null tube and counts as not verified.
+template <class State, class Field, class Measure>
+void run_tube_case(benchmark::State& st, const Field& field, const InitialValueProblem& p, double t_end,
+                   const IntegratorSettings& s, Measure&& measure) {
+  std::pair<bool, double> result{false, -1.0};
+  double steps = 0.0;
+  for (auto _ : st) {
+    try {
+      const Tube t = integrate<State>(field, p, t_end, s);
+      steps = static_cast<double>(t.steps().size());
+      result = measure(&t, st);
+    } catch (const ValidationError&) {
+      steps = 0.0;
+      result = measure(nullptr, st);
+    }
+  }
+  st.counters["verified"] = result.first ? 1.0 : 0.0;
+  st.counters["width"] = result.second;
+  st.counters["steps"] = steps;
+}
 
 template <class State>
 void BM_ArchLovo(benchmark::State& st, IntegrationMethod method, double tol, std::size_t symbols) {
   InitialValueProblem p;
   p.initial_state = {Interval(1.288, 1.312), Interval(1.0)};
-  IntegratorSettings s;
-  s.method = method;
-  s.abs_tolerance = tol;
-  s.max_noise_symbols = symbols;
-  double area = -1.0, steps = 0.0;
-  bool ok = false;
-  for (auto _ : st) {
-    try {
-      const Tube t = integrate<State>(reference_fields::LotkaVolterra{}, p, 3.64, s);
-      const auto box = t.final_box();
-      area = box[0].diam() * box[1].diam();
-      steps = static_cast<double>(t.steps().size());
-      ok = true;
-    } catch (const ValidationError&) {
-      ok = false;
-    }
-  }
-  st.counters["verified"] = ok ? 1.0 : 0.0;
-  st.counters["width"] = area;
-  st.counters["steps"] = steps;
+  run_tube_case<State>(st, reference_fields::LotkaVolterra{}, p, 3.64, arch_settings(method, tol, symbols),
+                       [](const Tube* t, benchmark::State&) -> std::pair<bool, double> {
+                         if (t == nullptr) return {false, -1.0};
+                         const auto& box = t->final_box();
+                         return {true, box[0].diam() * box[1].diam()};
+                       });
 }
-
 
 template <class State>
 void BM_ArchRobertson(benchmark::State& st, double beta, double gamma, IntegrationMethod method, double tol) {
   InitialValueProblem p;
   p.initial_state = {Interval(1.0), Interval(0.0), Interval(0.0)};
   p.parameters = {Interval(beta), Interval(gamma)};
-  IntegratorSettings s;
-  s.method = method;
-  s.abs_tolerance = tol;
-  double width = -1.0, steps = 0.0;
-  bool ok = false;
-  for (auto _ : st) {
-    try {
-      const Tube t = integrate<State>(reference_fields::Robertson{}, p, 40.0, s);
-      const auto& b = t.final_box();
-      width = b[0].diam() + b[1].diam() + b[2].diam();  // of x + y + z, from the box (an upper bound)
-      steps = static_cast<double>(t.steps().size());
-      ok = true;
-    } catch (const ValidationError&) {
-      ok = false;
-    }
-  }
-  st.counters["verified"] = ok ? 1.0 : 0.0;
-  st.counters["width"] = width;
-  st.counters["steps"] = steps;
+  run_tube_case<State>(st, reference_fields::Robertson{}, p, 40.0, arch_settings(method, tol),
+                       [](const Tube* t, benchmark::State&) -> std::pair<bool, double> {
+                         if (t == nullptr) return {false, -1.0};
+                         const auto& b = t->final_box();  // x + y + z from the box: an upper bound
+                         return {true, b[0].diam() + b[1].diam() + b[2].diam()};
+                       });
 }
 
-// The ARCH Van der Pol problem (mu = 1, a point parameter: never split) and the
-// integrator settings of a case.
+// The ARCH Van der Pol problem (mu = 1, a point parameter: never split).
 InitialValueProblem arch_vdp() {
   InitialValueProblem p;
   p.initial_state = {Interval(1.25, 1.55), Interval(2.35, 2.45)};
   p.parameters = {Interval(1.0)};
   return p;
 }
-IntegratorSettings arch_settings(IntegrationMethod method, double tol) {
-  IntegratorSettings s;
-  s.method = method;
-  s.abs_tolerance = tol;
-  return s;
-}
 
 template <class State>
 void BM_ArchVdp(benchmark::State& st, IntegrationMethod method, double tol) {
-  const InitialValueProblem p = arch_vdp();
-  const IntegratorSettings s = arch_settings(method, tol);
-  double y_max = -1.0, reached = 0.0;
-  bool ok = false;
-  for (auto _ : st) {
-    y_max = -1.0;
-    reached = 0.0;
-    try {
-      const Tube t = integrate<State>(reference_fields::VanDerPol{}, p, 7.0, s);
-      y_max = t.hull()[1].ub();
-      reached = 7.0;
-      ok = y_max < 2.75;
-    } catch (const ValidationError&) {
-      ok = false;
-    }
-  }
-  st.counters["verified"] = ok ? 1.0 : 0.0;
-  st.counters["width"] = y_max;
-  st.counters["reached_t"] = reached;
+  run_tube_case<State>(st, reference_fields::VanDerPol{}, arch_vdp(), 7.0, arch_settings(method, tol),
+                       [](const Tube* t, benchmark::State& s) -> std::pair<bool, double> {
+                         s.counters["reached_t"] = t != nullptr ? 7.0 : 0.0;
+                         if (t == nullptr) return {false, -1.0};
+                         const double y_max = t->hull()[1].ub();
+                         return {y_max < 2.75, y_max};
+                       });
 }
 
 struct LaubLoomis {
@@ -172,31 +157,15 @@ void BM_ArchVdpSplit(benchmark::State& st, IntegrationMethod method, double tol,
 template <class State>
 void BM_ArchLalo(benchmark::State& st, double W, IntegrationMethod method, double tol, std::size_t symbols) {
   InitialValueProblem p;
-  const double c[7] = {1.2, 1.05, 1.5, 2.4, 1.0, 0.1, 0.45};
-  for (double ci : c) p.initial_state.push_back(Interval(ci - W, ci + W));
-  IntegratorSettings s;
-  s.method = method;
-  s.abs_tolerance = tol;
-  s.max_noise_symbols = symbols;
+  for (double c : {1.2, 1.05, 1.5, 2.4, 1.0, 0.1, 0.45}) p.initial_state.push_back(Interval(c - W, c + W));
   const double bound = W > 0.075 ? 5.0 : 4.5;
-  double width = -1.0, x4 = -1.0, steps = 0.0;
-  bool ok = false;
-  for (auto _ : st) {
-    try {
-      const Tube t = integrate<State>(LaubLoomis{}, p, 20.0, s);
-      width = t.final_box()[3].diam();
-      x4 = t.hull()[3].ub();
-      steps = static_cast<double>(t.steps().size());
-      ok = x4 < bound;
-    } catch (const ValidationError&) {
-      ok = false;
-      width = x4 = -1.0;
-    }
-  }
-  st.counters["verified"] = ok ? 1.0 : 0.0;
-  st.counters["width"] = width;
-  st.counters["x4_max"] = x4;
-  st.counters["steps"] = steps;
+  run_tube_case<State>(st, LaubLoomis{}, p, 20.0, arch_settings(method, tol, symbols),
+                       [bound](const Tube* t, benchmark::State& s) -> std::pair<bool, double> {
+                         const double x4 = t != nullptr ? t->hull()[3].ub() : -1.0;
+                         s.counters["x4_max"] = x4;
+                         if (t == nullptr) return {false, -1.0};
+                         return {x4 < bound, t->final_box()[3].diam()};
+                       });
 }
 
 }  // namespace

@@ -44,6 +44,13 @@ ClosedLoopSettings closed_loop_from(const PiSettings& pi) {
   return c;  // path left empty: the way points the log records, in flight order
 }
 
+// The flown (true, else measured) centre's least distance to a raw obstacle.
+double least_clearance(const FlightLog& log, const AlignedBox& box) {
+  double d = std::numeric_limits<double>::infinity();
+  for (const FlightSample& f : log.samples) d = std::min(d, distance_to_box(f.truth.value_or(f.position), box));
+  return d;
+}
+
 // The unsafe path of stage 4b: the planned path with one way point added at a tenth
 // of the inflation from a raw obstacle (inside its inflated margin, where the planner
 // never goes), beside the segment that passes closest to an obstacle. Each new
@@ -80,6 +87,7 @@ std::optional<UnsafeFlight> unsafe_path(const Scene& scene, const std::vector<Ve
       if (!clear) continue;
       UnsafeFlight u;
       u.obstacle = o.name;
+      u.obstacle_index = static_cast<std::size_t>(&o - scene.obstacles.data());
       u.waypoint = w;
       u.waypoint_clearance_m = distance_to_box(w, o.box);
       u.path = path;
@@ -147,13 +155,11 @@ DemoResult run_demo(const DemoSettings& s) {
   r.closed_loop = monitor_flight(r.validation.log, r.scene, model, ms);
 
   r.validation_clearance_m = std::numeric_limits<double>::infinity();
-  for (const FlightSample& f : r.validation.log.samples) {
-    for (const Obstacle& o : r.scene.obstacles) {
-      const double d = distance_to_box(f.truth.value_or(f.position), o.box);
-      if (d < r.validation_clearance_m) {
-        r.validation_clearance_m = d;
-        r.validation_closest = o.name;
-      }
+  for (const Obstacle& o : r.scene.obstacles) {
+    const double d = least_clearance(r.validation.log, o.box);
+    if (d < r.validation_clearance_m) {
+      r.validation_clearance_m = d;
+      r.validation_closest = o.name;
     }
   }
 
@@ -162,12 +168,7 @@ DemoResult run_demo(const DemoSettings& s) {
     say(s, "fly and monitor: an unsafe path through the inflated margin of '" + u->obstacle + "'");
     sim.seed = s.seed + 2;
     u->flight = simulate_flight(u->path, pi, sim);
-    const Obstacle& o = *std::find_if(r.scene.obstacles.begin(), r.scene.obstacles.end(),
-                                      [&](const Obstacle& x) { return x.name == u->obstacle; });
-    u->true_clearance_m = std::numeric_limits<double>::infinity();
-    for (const FlightSample& f : u->flight.log.samples) {
-      u->true_clearance_m = std::min(u->true_clearance_m, distance_to_box(f.truth.value_or(f.position), o.box));
-    }
+    u->true_clearance_m = least_clearance(u->flight.log, r.scene.obstacles[u->obstacle_index].box);
     MonitorSettings us = ms;
     us.horizons_s.clear();
     for (double h : s.horizons_s) {

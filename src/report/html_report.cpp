@@ -4,6 +4,7 @@
 #include <system_error>
 
 #include "tubewatch/core/error.hpp"
+#include "tubewatch/report/score_table.hpp"
 #include "tubewatch/report/svg_canvas.hpp"
 #include "tubewatch/report/xml_escape.hpp"
 #include "tubewatch/version.hpp"
@@ -82,8 +83,7 @@ std::string td(const std::string& text, const char* cls = nullptr) {
 // A score cell: "-" when undefined (no comparison), "unbounded" for a width
 // without a finite bound; never "nan" or "inf" in the report.
 std::string score_cell(double v, int decimals) {
-  if (std::isnan(v)) return "-";
-  if (std::isinf(v)) return "unbounded";
+  if (const char* missing = missing_score_text(v)) return missing;
   return format_number(v, decimals);
 }
 std::string fraction(double v) { return score_cell(v, 3); }

@@ -16,8 +16,7 @@ const char* yes_no(bool b) { return b ? "Yes" : "No"; }
 // 10^5 on (a diverged tube's 10^12 m ran into the next column and read as one
 // number). Never a NaN or an inf on the terminal.
 std::string cell(double x) {
-  if (std::isnan(x)) return "-";
-  if (std::isinf(x)) return "unbounded";
+  if (const char* missing = missing_score_text(x)) return missing;
   std::ostringstream o;
   if (std::fabs(x) >= 1e5) {
     o << std::setprecision(3) << std::scientific << x;

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "tubewatch/integration/integrator_settings.hpp"
 #include "tubewatch/integration/tube.hpp"
 #include "tubewatch/integration/vector_field.hpp"
 
@@ -158,6 +159,14 @@ EscapeReport check_samples(Field field, const Tube& tube, const std::vector<Poin
     }
   }
   return rep;
+}
+
+/// The settings of a case: `method` with the adaptive step at tolerance `tol`.
+inline IntegratorSettings integrator_settings(IntegrationMethod method, double tol) {
+  IntegratorSettings s;
+  s.method = method;
+  s.abs_tolerance = tol;
+  return s;
 }
 
 }  // namespace tubewatch::test

@@ -12,18 +12,11 @@ using namespace tubewatch;
 
 namespace {
 
-IntegratorSettings rk4() {
-  IntegratorSettings s;
-  s.method = IntegrationMethod::kRk4;
-  s.abs_tolerance = 1e-8;
-  return s;
-}
-
 // LOVO21 (no split needed): sampled solutions inside, and the area the benchmark reports.
 TEST(ArchLovo21, SampledSolutionsStayInTheTube) {
   InitialValueProblem p;
   p.initial_state = {Interval(1.288, 1.312), Interval(1.0)};
-  const Tube t = integrate<QuadraticForm>(reference_fields::LotkaVolterra{}, p, 3.64, rk4());
+  const Tube t = integrate<QuadraticForm>(reference_fields::LotkaVolterra{}, p, 3.64, test::integrator_settings(IntegrationMethod::kRk4, 1e-8));
   const auto rep = test::check_samples(reference_fields::LotkaVolterra{}, t, test::sample_problems(p, 200, 21, 3.64));
   EXPECT_EQ(rep.escapes, 0u) << rep.first;
   const auto box = t.final_box();
@@ -36,7 +29,7 @@ TEST(ArchRobertson, Case1TheSolutionStaysInTheTube) {
   InitialValueProblem p;
   p.initial_state = {Interval(1.0), Interval(0.0), Interval(0.0)};
   p.parameters = {Interval(1e2), Interval(1e3)};
-  const Tube t = integrate<AffineForm>(reference_fields::Robertson{}, p, 40.0, rk4());
+  const Tube t = integrate<AffineForm>(reference_fields::Robertson{}, p, 40.0, test::integrator_settings(IntegrationMethod::kRk4, 1e-8));
   const auto rep = test::check_samples(reference_fields::Robertson{}, t, test::sample_problems(p, 1, 31, 40.0), 1e-5);
   EXPECT_EQ(rep.escapes, 0u) << rep.first;
   EXPECT_GT(rep.checks, 1000u);

@@ -57,13 +57,6 @@ struct Decay {
   }
 };
 
-IntegratorSettings settings(IntegrationMethod m, double tol) {
-  IntegratorSettings s;
-  s.method = m;
-  s.abs_tolerance = tol;
-  return s;
-}
-
 // Integrates, samples, and reports the widths per method (the figures of docs/integration.md).
 template <class Num = AffineForm, class F>
 void check_problem(const std::string& name, F f, const InitialValueProblem& ivp, double T, std::size_t samples,
@@ -71,7 +64,7 @@ void check_problem(const std::string& name, F f, const InitialValueProblem& ivp,
   const auto pts = test::sample_problems(ivp, samples, seed, T);
   for (auto m : methods) {
     IntegrationStats st;
-    const Tube tube = integrate<Num>(f, ivp, T, settings(m, tol), {}, &st);
+    const Tube tube = integrate<Num>(f, ivp, T, test::integrator_settings(m, tol), {}, &st);
     ASSERT_GT(tube.size(), 0u);
     const auto rep = test::check_samples(f, tube, pts);
     EXPECT_EQ(rep.escapes, 0u) << name << " " << to_string(m) << ": " << rep.first;
@@ -146,12 +139,12 @@ TEST(NonlinearOraclesQuadratic, SaturationAndAbs) {
   InitialValueProblem p;
   p.initial_state = {Interval(-0.2, 0.2)};
   p.parameters = {Interval(-0.05, 0.05)};
-  const Tube tube = integrate<QuadraticForm>(Saturated{}, p, 3.0, settings(IntegrationMethod::kHeun, 1e-7));
+  const Tube tube = integrate<QuadraticForm>(Saturated{}, p, 3.0, test::integrator_settings(IntegrationMethod::kHeun, 1e-7));
   const auto rep = test::check_samples(Saturated{}, tube, test::sample_problems(p, 100, 46, 3.0));
   EXPECT_EQ(rep.escapes, 0u) << rep.first;
   InitialValueProblem q;
   q.initial_state = {Interval(-0.3, -0.25)};
-  const Tube t2 = integrate<QuadraticForm>(AbsField{}, q, 2.0, settings(IntegrationMethod::kRk4, 1e-8));
+  const Tube t2 = integrate<QuadraticForm>(AbsField{}, q, 2.0, test::integrator_settings(IntegrationMethod::kRk4, 1e-8));
   const auto rep2 = test::check_samples(AbsField{}, t2, test::sample_problems(q, 60, 47, 2.0));
   EXPECT_EQ(rep2.escapes, 0u) << rep2.first;
 }
@@ -161,7 +154,7 @@ TEST(NonSmoothFields, SaturationSwitchesBranchSoundly) {
   p.initial_state = {Interval(-0.2, 0.2)};
   p.parameters = {Interval(-0.05, 0.05)};
   IntegrationStats st;
-  const Tube tube = integrate(Saturated{}, p, 3.0, settings(IntegrationMethod::kHeun, 1e-7), {}, &st);
+  const Tube tube = integrate(Saturated{}, p, 3.0, test::integrator_settings(IntegrationMethod::kHeun, 1e-7), {}, &st);
   const auto rep = test::check_samples(Saturated{}, tube, test::sample_problems(p, 200, 21, 3.0));
   EXPECT_EQ(rep.escapes, 0u) << rep.first;
   EXPECT_GT(st.non_smooth_steps, 0u);  // the switch from saturation to the linear law is crossed
@@ -173,7 +166,7 @@ TEST(NonSmoothFields, SaturationSwitchesBranchSoundly) {
 TEST(NonSmoothFields, AbsCrossingZero) {
   InitialValueProblem p;
   p.initial_state = {Interval(-0.3, -0.25)};
-  const Tube tube = integrate(AbsField{}, p, 2.0, settings(IntegrationMethod::kRk4, 1e-8));
+  const Tube tube = integrate(AbsField{}, p, 2.0, test::integrator_settings(IntegrationMethod::kRk4, 1e-8));
   const auto rep = test::check_samples(AbsField{}, tube, test::sample_problems(p, 100, 22, 2.0));
   EXPECT_EQ(rep.escapes, 0u) << rep.first;
 }
@@ -185,7 +178,7 @@ TEST(DifferentialInclusion, DecayWithBoundedTimeVaryingInput) {
   p.initial_state = {Interval(1.0, 1.01)};
   p.disturbance = {Interval(-0.1, 0.1)};
   const double T = 2.0;
-  const Tube tube = integrate(Decay{}, p, T, settings(IntegrationMethod::kHeun, 1e-6));
+  const Tube tube = integrate(Decay{}, p, T, test::integrator_settings(IntegrationMethod::kHeun, 1e-6));
   const double e = std::exp(-T);
   const double lo = 1.0 * e - 0.1 * (1 - e), hi = 1.01 * e + 0.1 * (1 - e);
   const Interval fin = tube.final_box()[0];
@@ -207,7 +200,7 @@ TEST(NonlinearOraclesLong, ThousandsOfSamples) {
   InitialValueProblem p;
   p.initial_state = {Interval(-0.2, 0.2)};
   p.parameters = {Interval(-0.05, 0.05)};
-  const Tube tube = integrate(Saturated{}, p, 3.0, settings(IntegrationMethod::kHeun, 1e-7));
+  const Tube tube = integrate(Saturated{}, p, 3.0, test::integrator_settings(IntegrationMethod::kHeun, 1e-7));
   const auto rep = test::check_samples(Saturated{}, tube, test::sample_problems(p, 3000, 35, 3.0));
   EXPECT_EQ(rep.escapes, 0u) << rep.first;
 }

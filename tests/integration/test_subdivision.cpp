@@ -34,18 +34,11 @@ SubdivisionSettings below_2_75(unsigned threads) {
   return s;
 }
 
-IntegratorSettings rk4() {
-  IntegratorSettings s;
-  s.method = IntegrationMethod::kRk4;
-  s.abs_tolerance = 1e-8;
-  return s;
-}
-
 TEST(Subdivision, VerifiesTheArchVanDerPolAndEveryPieceHoldsItsSamples) {
   const InitialValueProblem p = arch_vdp();
   // One enclosure of the whole set does not get through (as DynIbex's does not).
-  EXPECT_THROW((void)integrate<QuadraticForm>(reference_fields::VanDerPol{}, p, 7.0, rk4()), ValidationError);
-  const SubdividedTube r = integrate_subdivided<QuadraticForm>(reference_fields::VanDerPol{}, p, 7.0, rk4(), below_2_75(1));
+  EXPECT_THROW((void)integrate<QuadraticForm>(reference_fields::VanDerPol{}, p, 7.0, test::integrator_settings(IntegrationMethod::kRk4, 1e-8)), ValidationError);
+  const SubdividedTube r = integrate_subdivided<QuadraticForm>(reference_fields::VanDerPol{}, p, 7.0, test::integrator_settings(IntegrationMethod::kRk4, 1e-8), below_2_75(1));
   ASSERT_TRUE(r.complete());
   EXPECT_GT(r.pieces.size(), 1u);
   // The pieces cover the initial set: their areas add up to its area (bisections
@@ -61,8 +54,8 @@ TEST(Subdivision, VerifiesTheArchVanDerPolAndEveryPieceHoldsItsSamples) {
 }
 
 TEST(Subdivision, TheSameResultWithTwoThreads) {
-  const SubdividedTube one = integrate_subdivided<QuadraticForm>(reference_fields::VanDerPol{}, arch_vdp(), 7.0, rk4(), below_2_75(1));
-  const SubdividedTube two = integrate_subdivided<QuadraticForm>(reference_fields::VanDerPol{}, arch_vdp(), 7.0, rk4(), below_2_75(2));
+  const SubdividedTube one = integrate_subdivided<QuadraticForm>(reference_fields::VanDerPol{}, arch_vdp(), 7.0, test::integrator_settings(IntegrationMethod::kRk4, 1e-8), below_2_75(1));
+  const SubdividedTube two = integrate_subdivided<QuadraticForm>(reference_fields::VanDerPol{}, arch_vdp(), 7.0, test::integrator_settings(IntegrationMethod::kRk4, 1e-8), below_2_75(2));
   ASSERT_EQ(one.pieces.size(), two.pieces.size());
   for (std::size_t k = 0; k < one.pieces.size(); ++k) {
     EXPECT_EQ(one.pieces[k].path, two.pieces[k].path);
@@ -73,7 +66,7 @@ TEST(Subdivision, TheSameResultWithTwoThreads) {
 TEST(Subdivision, ADepthLimitTooLowIsIncomplete) {
   SubdivisionSettings s = below_2_75(1);
   s.max_depth = 1;
-  const SubdividedTube r = integrate_subdivided<QuadraticForm>(reference_fields::VanDerPol{}, arch_vdp(), 7.0, rk4(), s);
+  const SubdividedTube r = integrate_subdivided<QuadraticForm>(reference_fields::VanDerPol{}, arch_vdp(), 7.0, test::integrator_settings(IntegrationMethod::kRk4, 1e-8), s);
   EXPECT_FALSE(r.complete());
   EXPECT_FALSE(r.failed.empty());
 }

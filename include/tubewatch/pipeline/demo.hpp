@@ -54,6 +54,7 @@ struct DemoSettings {
 /// The deliberately unsafe flight (stage 4b).
 struct UnsafeFlight {
   std::string obstacle;         ///< the obstacle whose inflated margin the path enters
+  std::size_t obstacle_index = 0;  ///< its index in the scene's obstacles
   Vec3 waypoint;                ///< the way point inside that margin
   double waypoint_clearance_m = 0.0;  ///< its distance to the raw obstacle (< the inflation)
   std::vector<Vec3> path;
