@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <regex>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -22,10 +21,17 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// No nan, inf or Infinity as a word (inflation_m is fine).
+// No nan, inf or Infinity as a word (inflation_m is fine). A plain scan: GCC 12
+// warns inside std::regex under the sanitizer build.
 void expect_no_nan_or_inf(const std::string& text) {
-  const std::regex bad(R"((^|[^A-Za-z_])(-?nan|-?inf|NaN|-?Infinity)([^A-Za-z_]|$))");
-  EXPECT_FALSE(std::regex_search(text, bad)) << text;
+  auto word_char = [](char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_'; };
+  for (const std::string bad : {"nan", "inf", "NaN", "Infinity"}) {
+    for (std::size_t at = text.find(bad); at != std::string::npos; at = text.find(bad, at + 1)) {
+      const bool before = at > 0 && word_char(text[at - 1]);
+      const bool after = at + bad.size() < text.size() && word_char(text[at + bad.size()]);
+      EXPECT_TRUE(before || after) << "'" << bad << "' at " << at << " in:\n" << text;
+    }
+  }
 }
 
 TEST(NoNanInOutput, TheScoreTableSaysDashAndUnbounded) {
