@@ -71,7 +71,7 @@ void run_demo_command(DemoOptions& o) {
               << u.true_clearance_m << " m from it\n"
               << format_score_table(u.monitored.horizons, false);
     for (const HorizonResult& h : u.monitored.horizons) {
-      std::cout << "  " << h.horizon_s << " s: "
+      std::cout << "  " << h.horizon_s << " s, " << to_string(h.mode) << ": "
                 << (h.collision ? "flagged: obstacle '" + h.first_collision_obstacle + "' from t >= " +
                                       std::to_string(h.first_collision_t) + " s"
                                 : std::string("NOT flagged"))

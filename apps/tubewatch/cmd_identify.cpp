@@ -31,6 +31,7 @@ struct IdentifyOptions {
   std::optional<std::size_t> stride;
   std::size_t blocks = 5;
   double margin_factor = 2.0;
+  std::string airframe = "folds";
   bool split = false, json = false;
 };
 
@@ -198,6 +199,10 @@ void run_identify_drone(const IdentifyOptions& o) {
   if (o.sensor_box) st.sensor_box_m = *o.sensor_box;
   st.blocks = o.blocks;
   st.margin_factor = o.margin_factor;
+  if (o.airframe != "folds" && o.airframe != "fit") {
+    throw SettingError("--airframe: expected folds or fit, got '" + o.airframe + "'");
+  }
+  st.fold_span = o.airframe == "folds";
   st.validate();
   if (o.parameters != "per-sample" && o.parameters != "constant") {
     throw SettingError("--parameters: expected per-sample or constant, got '" + o.parameters + "'");
@@ -227,6 +232,7 @@ void run_identify_drone(const IdentifyOptions& o) {
     j["stride"] = st.stride;
     j["sensor_box_m"] = st.sensor_box_m;
     j["blocks"] = st.blocks;
+    j["airframe"] = o.airframe;
     j["warm_up_s"] = warm_up;
     j["out"] = o.out;
     j["training_logs"] = id.logs;
@@ -305,6 +311,10 @@ const Registration register_identify{{45, "identify",
                               ->capture_default_str();
                           sub.add_option("--margin-factor", o->margin_factor,
                                          "drone: the margin on [d] is this many times the most a left-out block needed")
+                              ->capture_default_str();
+                          sub.add_option("--airframe", o->airframe,
+                                         "drone: the k, tau, latency and heading intervals around folds (the fit and "
+                                         "the fits without one block each) or fit (the fit alone)")
                               ->capture_default_str();
                           sub.add_option("--skip", o->skip, "Drop each log's first S seconds (e.g. an automatic take-off)");
                           sub.add_option("--horizon", o->horizon, "Tube horizon, s")->capture_default_str();

@@ -3,7 +3,7 @@
 # simulated flights and checked on a third (seeds 101, 102 and 103, each an RRT* path in
 # the built-in U2IS arena):
 #   for s in 101 102 103; do tubewatch fly --seed $s --out sim$s.csv; done
-#   tubewatch identify --log sim101.csv sim102.csv --horizon 1 --out sim-drone.yaml \
+#   tubewatch identify --log sim101.csv sim102.csv --horizon 1 --airframe fit --out sim-drone.yaml \
 #       --validate sim103.csv
 # c_sub = 1 proved on the training flights (31879 comparisons); on sim103 (held out):
 # c_cap = c_sub = 1.000 over 17993 comparisons, mean width 0.103 m. It is the built-in

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <string>
 
 #include "tubewatch/core/error.hpp"
@@ -199,10 +200,10 @@ class AxisProblem {
 };
 
 // The least-squares fit of one log (simulation/calibration.hpp), leaving out the
-// time range [from, to) when from < to.
-BlockFit fit_log(const FlightLog& log, double from, double to) {
+// time ranges `exclude` (held-out blocks).
+BlockFit fit_log(const FlightLog& log, const std::vector<std::pair<double, double>>& exclude) {
   CalibrationOptions o;
-  if (from < to) o.exclude_s.push_back({from, to});
+  o.exclude_s = exclude;
   const CalibrationResult c = calibrate_dynamics(log, o);
   BlockFit f;
   for (std::size_t i = 0; i < 3; ++i) {
@@ -311,27 +312,53 @@ DroneIdentification identify_drone(const std::vector<FlightLog>& logs, const Dro
     d.log = &log;
     for (std::size_t b = 0; b <= B; ++b) d.block_start.push_back(n * b / B);
   }
-  auto centre_without = [&](std::size_t skip) {
+  // The least-squares fits with the blocks in `skip` left out (their span over the logs).
+  auto fit_without = [&](const std::vector<std::size_t>& skip) {
     std::vector<BlockFit> f;
     for (std::size_t li = 0; li < logs.size(); ++li) {
       const FlightLog& log = logs[li];
-      double from = 0.0, to = 0.0;
-      if (skip < B) {
-        from = log.samples[data[li].block_start[skip]].t;
-        to = skip + 1 < B ? log.samples[data[li].block_start[skip + 1]].t : log.samples.back().t + 1.0;
+      std::vector<std::pair<double, double>> exclude;
+      for (const std::size_t b : skip) {
+        const double from = log.samples[data[li].block_start[b]].t;
+        const double to = b + 1 < B ? log.samples[data[li].block_start[b + 1]].t : log.samples.back().t + 1.0;
+        exclude.emplace_back(from, to);
       }
       try {
-        f.push_back(fit_log(log, from, to));
+        f.push_back(fit_log(log, exclude));
       } catch (const InputError&) {
-        throw InputError({log.source, 0, "samples"}, "too short for the least-squares fit without block " +
-                                                         std::to_string(skip));
+        throw InputError({log.source, 0, "samples"}, "too short for the least-squares fit without " +
+                                                         std::to_string(skip.size()) + " of its blocks");
       }
     }
-    for (const BlockFit& one : f) out.block_fits.push_back(one);
-    return span_of(f);
+    return f;
+  };
+  // The fits a structure rests on (see the header, step 1): with the blocks in
+  // `held` left out, the fit on the rest and, with fold_span, the fits that leave
+  // out one more block each. fits_cache keys the sorted left-out set.
+  std::map<std::vector<std::size_t>, std::vector<BlockFit>> fits_cache;
+  auto cached = [&](std::vector<std::size_t> skip) {
+    std::sort(skip.begin(), skip.end());
+    auto it = fits_cache.find(skip);
+    if (it == fits_cache.end()) it = fits_cache.emplace(skip, fit_without(skip)).first;
+    return it->second;
+  };
+  auto centre_for = [&](const std::vector<std::size_t>& held) {
+    std::vector<BlockFit> fits = cached(held);
+    out.block_fits.insert(out.block_fits.end(), fits.begin(), fits.end());
+    if (st.fold_span) {
+      for (std::size_t c = 0; c < B; ++c) {
+        if (std::find(held.begin(), held.end(), c) != held.end()) continue;
+        std::vector<std::size_t> more = held;
+        more.push_back(c);
+        const std::vector<BlockFit> f = cached(more);
+        fits.insert(fits.end(), f.begin(), f.end());
+      }
+    }
+    return span_of(fits);
   };
   std::vector<FitSpan> centres;  // per fold, then all
-  for (std::size_t b = 0; b <= B; ++b) centres.push_back(centre_without(b));
+  for (std::size_t b = 0; b < B; ++b) centres.push_back(centre_for({b}));
+  centres.push_back(centre_for({}));
   const Structure all = around(centres[B], st);
   // The warm-up the monitor uses for the final model (warm_up_for), for every fold too.
   const double warm_up = st.warm_up_s.value_or(warm_up_for(make_model(all, {}, st)));

@@ -175,8 +175,14 @@ DemoResult run_demo(const DemoSettings& s) {
       if (h <= 3.0) us.horizons_s.push_back(h);
     }
     if (us.horizons_s.empty()) us.horizons_s = {1.0};
-    us.mode = MonitorMode::kClosedLoop;
+    // Both modes: the open loop replays the commands it was sent (was this flight
+    // safe?), the closed loop predicts them from the law (would it be?).
+    us.mode = MonitorMode::kOpenLoop;
     u->monitored = monitor_flight(u->flight.log, r.scene, model, us);
+    us.mode = MonitorMode::kClosedLoop;
+    MonitorResult closed_u = monitor_flight(u->flight.log, r.scene, model, us);
+    for (HorizonResult& h : closed_u.horizons) u->monitored.horizons.push_back(std::move(h));
+    u->monitored.runtime_s += closed_u.runtime_s;
     r.unsafe = std::move(u);
   }
 

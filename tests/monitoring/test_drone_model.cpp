@@ -422,6 +422,60 @@ TEST(DroneModel, IdentificationIsPhysicalProvedAndCrossValidated) {
   EXPECT_THROW(identify_drone({tiny}, st), InputError);
 }
 
+// The airframe intervals (step 1 of identify_drone.hpp) span the fit on the whole
+// flight and the fits that leave out one block each, widened by the margins; the
+// fit alone (fold_span false) gives intervals inside them.
+TEST(DroneModel, AirframeIntervalsSpanTheFitsWithoutEachBlock) {
+  const UncertainModel m = drone_model();
+  const TrueFlight train = fly_model(m, 7, true, 0.002, 2400);
+  DroneIdentifySettings st;
+  const DroneIdentification id = identify_drone({train.log}, st);
+  st.fold_span = false;
+  const DroneIdentification fit = identify_drone({train.log}, st);
+  const LagVelocityModel& l = id.model.lag();
+  const LagVelocityModel& f = fit.model.lag();
+  ASSERT_EQ(id.block_fits.size(), st.blocks + 1);  // without each block, then all
+  for (const DroneIdentification::BlockFit& b : id.block_fits) {
+    EXPECT_TRUE(l.latency.contains(b.latency_s));
+    EXPECT_TRUE(l.heading.contains(b.heading_rad));
+    for (std::size_t i = 0; i < 3; ++i) {
+      EXPECT_TRUE(l.k[i].contains(b.k[i])) << i;
+      EXPECT_TRUE(l.tau[i].contains(b.tau[i])) << i;
+    }
+  }
+  EXPECT_TRUE(f.latency.is_subset(l.latency));
+  EXPECT_TRUE(f.heading.is_subset(l.heading));
+  bool wider = false;
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_TRUE(f.k[i].is_subset(l.k[i])) << i;
+    EXPECT_TRUE(f.tau[i].is_subset(l.tau[i])) << i;
+    wider = wider || l.tau[i].diam() > f.tau[i].diam() || l.k[i].diam() > f.k[i].diam();
+  }
+  EXPECT_TRUE(wider);  // the fits without a block do move
+  EXPECT_EQ(id.training.inclusions, id.training.comparisons);
+  EXPECT_EQ(fit.training.inclusions, fit.training.comparisons);
+}
+
+// Identified on command.txt only (3 s horizon), the held-out flight data1.txt
+// (first second dropped) in open loop: every comparison inside. With the airframe
+// intervals around the whole-flight fit alone it missed 2.5 % of them (c_sub 0.975,
+// docs/identification.md), a model fitted to one flight's own centre.
+TEST(DroneModel, HeldOutRealFlightHoldsAt3sOpenLoop) {
+  TW_REQUIRE_SHARED(train_path, "data/tello-u2is/command.txt");
+  TW_REQUIRE_SHARED(held_path, "data/tello-u2is/data1.txt");
+  DroneIdentifySettings st;
+  st.horizon_s = 3.0;
+  const DroneIdentification id = identify_drone({read_flight_log(train_path)}, st);
+  const FlightLog held = drop_first_seconds(read_flight_log(held_path), 1.0);
+  const Scene scene = load_scene(std::string(TUBEWATCH_SOURCE_DIR) + "/examples/scenes/u2is-paper.yaml");
+  MonitorSettings ms;
+  ms.sensor_box_m = st.sensor_box_m;
+  const HorizonResult r = monitor_horizon(held, scene, id.model, ms, 3.0);
+  EXPECT_GT(r.scores.comparisons, 3000u);
+  EXPECT_EQ(r.scores.inclusions, r.scores.comparisons);
+  EXPECT_EQ(r.scores.intersections, r.scores.comparisons);
+}
+
 // The shipped model (identified on command.txt) replayed online on the authors'
 // flight: its only alarm is the cold start, which the warm-up (latency + 0.25 s)
 // leaves out of the counts; no model failure.

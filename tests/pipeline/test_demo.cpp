@@ -29,26 +29,37 @@ TEST(Demo, TheSafeFlightHoldsAt1sAndTheUnsafeOneIsFlagged) {
   EXPECT_EQ(open1.scores.c_cap, 1.0);  // held out: the validation flight
   EXPECT_EQ(open1.scores.c_sub, 1.0);
   EXPECT_EQ(closed1.scores.c_sub, 1.0);
-  EXPECT_LT(open1.scores.mean_width_m, 0.15);
+  EXPECT_LT(open1.scores.mean_width_m, 0.2);
+  // Held out at 3 s too, in both modes (the airframe intervals span the fits
+  // without each block; fitted on the whole flight alone they missed 4.7 % here).
+  EXPECT_EQ(r.open_loop.horizons[1].scores.c_sub, 1.0);
   EXPECT_EQ(r.closed_loop.horizons[1].scores.c_sub, 1.0);
   // The true flight stays out of every inflated margin...
   EXPECT_GT(r.validation_clearance_m, r.scene.inflation);
 
-  // ...and the unsafe one is flagged at 1 s, on the obstacle whose margin it enters.
+  // ...and the unsafe one is flagged at 1 s, open loop on the obstacle whose
+  // margin it enters, closed loop on some obstacle.
   ASSERT_TRUE(r.unsafe.has_value());
   EXPECT_LT(r.unsafe->waypoint_clearance_m, r.scene.inflation);
-  ASSERT_FALSE(r.unsafe->monitored.horizons.empty());
+  ASSERT_EQ(r.unsafe->monitored.horizons.size(), 4u);
   const HorizonResult& u1 = r.unsafe->monitored.horizons[0];
   EXPECT_EQ(u1.horizon_s, 1.0);
+  EXPECT_EQ(u1.mode, MonitorMode::kOpenLoop);
   EXPECT_TRUE(u1.collision);
   EXPECT_EQ(u1.first_collision_obstacle, r.unsafe->obstacle);
   EXPECT_EQ(u1.scores.c_sub, 1.0);
+  const HorizonResult& uc1 = r.unsafe->monitored.horizons[2];
+  EXPECT_EQ(uc1.mode, MonitorMode::kClosedLoop);
+  EXPECT_TRUE(uc1.collision);
 
-  // Not yet the truth: the safe flight's 1 s tubes touch the inflated wall by a
-  // few centimetres (issue 12: tighter tubes). When this starts failing, the demo
-  // got better: turn it into EXPECT_FALSE.
+  // Not yet the truth: the safe flight's 1 s open-loop tubes touch the inflated
+  // wall by a few centimetres, and the closed loop's (0.5 m wide: the latency
+  // spans 0.26-0.54 s on this short flight) enter the operator box (issue 12:
+  // tighter tubes). When this starts failing, the demo got better: turn it into
+  // EXPECT_FALSE.
   EXPECT_TRUE(open1.collision);
-  EXPECT_LT(open1.max_depth_m, 0.05);
+  EXPECT_LT(open1.max_depth_m, 0.06);
+  EXPECT_TRUE(closed1.collision);
 }
 
 }  // namespace

@@ -10,12 +10,17 @@
 //  1. The airframe's parameters k, tau (per axis), L and psi (common) by least
 //     squares on the position response (simulation/calibration.hpp: the 1 s
 //     prediction error of the logged flight, closed form in k over a grid of L
-//     and tau, golden section in psi; with several logs, the median of their
-//     fits). The intervals are that centre widened by the settings' margins (k
-//     and tau relative, L and psi absolute), so they stay physical (no 0.03 s
-//     lags with +-8 m/s^2 disturbances). Fits on single blocks of a 25 s flight
-//     are not used: an axis the drone hardly moves along in a block makes them
-//     ill-conditioned (k_y from 0.06 to 0.77 over five blocks of command.txt).
+//     and tau, golden section in psi), on all the data and (fold_span) on the
+//     data without each block; the intervals are the span of those fits (and of
+//     every log's) widened by the settings' margins (k and tau relative, L and psi
+//     absolute), so they stay physical (no 0.03 s lags with +-8 m/s^2
+//     disturbances) and say how well the data pin the airframe: a fit that moves
+//     when a fifth of the flight is missing is not known better than that move.
+//     (The margins around the one fit on all the data were too narrow for a
+//     flight they had not seen: data1.txt missed 2.5 % at 3 s, 7.4 % at 15 s.)
+//     Fits on single blocks of a 25 s flight are not used: an axis the drone
+//     hardly moves along in a block makes them ill-conditioned (k_y from 0.06 to
+//     0.77 over five blocks of command.txt).
 //  2. The disturbance [d] per axis, for those intervals: the smallest that
 //     explains every training comparison (the measured point inside the open-loop
 //     tube of the true position, started from p_s +- r) over the horizon, by
@@ -25,8 +30,10 @@
 //     [-w, w] (or, with symmetric_disturbance false, then each bound on its own).
 //     Data that contradict the velocity contractor count as a failure.
 //  3. Blocked cross-validation for the margin. For each block b, steps 1-2 are
-//     repeated on the other blocks only (the least-squares fit skips every window
-//     that reads block b; the disturbance uses tubes that start outside block b
+//     repeated on the other blocks only (the least-squares fits skip every window
+//     that reads block b, and with fold_span the fits without b and one more block
+//     give the fold's span, the same rule as the final model's inside the fold's
+//     data; the disturbance uses tubes that start outside block b
 //     and stop at their own block's end: no comparison crosses into it) and the model is scored on block b
 //     (c_cap, c_sub, the counts): that is the ESTIMATE of out-of-sample behaviour.
 //     The block's own tightest [d] (same structure) says how much more it needed
@@ -42,7 +49,7 @@
 //     there. (On command.txt the x axis is explained by its k and tau intervals
 //     with [d] = [0, 0] in every fold, yet data1.txt misses it by up to 0.8 mm.)
 // The k and tau intervals are the settings' margins around the least-squares
-// centre, fixed a priori. (Picking narrower ones by the training width, among
+// fits' span, the margins fixed a priori. (Picking narrower ones by the training width, among
 // 1/4, 1/2, 1 and 2 times them, took 1/4 on every axis: intervals fitted to the
 // training flight; that search is gone.)
 // What is PROVED: c_sub = 1 of the final model on the training logs, by the
@@ -71,6 +78,13 @@ struct DroneIdentifySettings {
   /// +-10 %: about the fit's resolution, docs/simulator.md), L (s) and psi (rad)
   /// absolute (+-0.02 s, two grid steps; +-0.05 rad, 3 degrees).
   double k_margin = 0.05, tau_margin = 0.10, latency_margin = 0.02, heading_margin = 0.05;
+  /// The centre the margins widen (step 1): true (default), the span of the fit on
+  /// the data and the fits that leave out one block each (a jackknife of the
+  /// airframe: how far the least-squares values move when a block is missing);
+  /// false, the fit on the data alone. The folds apply the same rule inside their
+  /// own data (the fits without their block and one more), so the cross-validated
+  /// scores estimate the procedure that made the final model.
+  bool fold_span = true;
   double d_max = 50.0;          ///< the disturbance search bound, m/s^2
   /// [d] = [-w, w] (default): wind and unmodelled forces push both ways, and one
   /// flight may show only one side of them (command.txt climbs little: an

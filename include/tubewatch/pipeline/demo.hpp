@@ -60,7 +60,7 @@ struct UnsafeFlight {
   std::vector<Vec3> path;
   SimulatedFlight flight;
   double true_clearance_m = 0.0;      ///< the flown (true) centre's least distance to that raw obstacle
-  MonitorResult monitored;            ///< closed loop, at the demo's 1 s and 3 s horizons
+  MonitorResult monitored;            ///< open loop, then closed loop, at the demo's 1 s and 3 s horizons
 };
 
 struct DemoResult {
