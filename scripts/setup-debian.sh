@@ -43,6 +43,13 @@ for arg in "$@"; do
   esac
 done
 
+# The 3-D viewer (issue 14): npm installs three.js from the npm registry at
+# configure time (web/package-lock.json pins it; cmake/Viewer.cmake), and the
+# browser test opens the report in headless Chromium. Checked by command, not by
+# package: a machine with Node.js from elsewhere (its own npm) keeps it.
+if ! command -v npm >/dev/null 2>&1; then packages+=(nodejs npm); fi
+if ! command -v chromium >/dev/null 2>&1; then packages+=(chromium); fi
+
 missing=()
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

@@ -59,3 +59,12 @@ foreach(path IN ITEMS avx512 mxcsr branchless)
   set_tests_properties(closed_loop_regression_${path} PROPERTIES LABELS "monitoring"
                        ENVIRONMENT "TUBEWATCH_TICK_ROUNDING=${path}")
 endforeach()
+
+# The 3-D viewer in headless Chromium (tests/web/viewer_in_chromium.sh): skipped
+# (77) where there is no chromium, failed on a CI machine without one.
+if(TUBEWATCH_HAVE_VIEWER)
+  add_test(NAME viewer_in_chromium
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/web/viewer_in_chromium.sh $<TARGET_FILE:tubewatch_cli>
+                   ${CMAKE_CURRENT_BINARY_DIR}/viewer_in_chromium)
+  set_tests_properties(viewer_in_chromium PROPERTIES LABELS "report" SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()

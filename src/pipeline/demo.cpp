@@ -195,6 +195,7 @@ DemoResult run_demo(const DemoSettings& s) {
   in.title = "tubewatch demo: the U2IS arena, simulated flights (seed " + std::to_string(s.seed) + ")";
   in.tube_sets.insert(in.tube_sets.end(), closed.tube_sets.begin(), closed.tube_sets.end());
   in.scores.insert(in.scores.end(), closed.scores.begin(), closed.scores.end());
+  in.viewer.sets.insert(in.viewer.sets.end(), closed.viewer.sets.begin(), closed.viewer.sets.end());
   if (r.unsafe) {
     const ReportInput u = report_from_monitor(r.unsafe->monitored, r.unsafe->flight.log, r.scene, r.unsafe->path,
                                               false, model_yaml);

@@ -51,13 +51,15 @@ const SvgStyle& inflated_style() {
 SvgStyle tube_style(BoxVerdict v) {
   switch (v) {
     case BoxVerdict::kCollision:
-      return style("#ff8c00", 0.10, "#c05000", 0.5, "tube-box verdict-collision", {}, 0.6);
+      return style("#ff8c00", 0.04, "#d06000", 0.9, "tube-box verdict-collision", {}, 0.9);
     case BoxVerdict::kLeavesArena:
-      return style("#b070ff", 0.10, "#7030c0", 0.5, "tube-box verdict-leaves-arena", {}, 0.6);
+      return style("#b070ff", 0.04, "#7030c0", 0.9, "tube-box verdict-leaves-arena", {}, 0.9);
     case BoxVerdict::kFree:
       break;
   }
-  return style("#ffd400", 0.08, "#c9a800", 0.5, "tube-box verdict-free", {}, 0.55);
+  // Outlines with a faint fill: a figure shows a few tubes (monitor_report.hpp,
+  // tube_figure_outlines) over the trajectory, which stays readable beneath.
+  return style("#ffd400", 0.04, "#b89a00", 0.9, "tube-box verdict-free", {}, 0.9);
 }
 const SvgStyle& trajectory_style() {
   static const SvgStyle s = style("none", 1.0, "#d00000", 1.6, "trajectory");
@@ -74,6 +76,15 @@ const SvgStyle& waypoint_style() {
 const SvgStyle& tree_style() {
   static const SvgStyle s = style("none", 1.0, "#2a9d2a", 0.6, "tree", {}, 0.75);
   return s;
+}
+
+// A rectangle cut to the window; false when nothing of it is inside (or NaN).
+bool clip(Rect2& r, const PlaneWindow& w) {
+  r.h0 = std::max(r.h0, w.h_min);
+  r.v0 = std::max(r.v0, w.v_min);
+  r.h1 = std::min(r.h1, w.h_max);
+  r.v1 = std::min(r.v1, w.v_max);
+  return r.h0 <= r.h1 && r.v0 <= r.v1;
 }
 
 void grow(PlaneWindow& w, std::pair<double, double> p) {
@@ -119,18 +130,18 @@ std::string flight_figure_svg(const FlightFigureData& data, PlaneView view,
   const char* vlabel = view == PlaneView::kTopXY ? "y (m)" : "z (m)";
 
   c.begin_group("scene");
-  const Rect2 ar = project(data.scene.arena, view);
-  c.rect(ar.h0, ar.v0, ar.h1, ar.v1, arena_style(), "arena");
+  Rect2 ar = project(data.scene.arena, view);
+  if (clip(ar, w)) c.rect(ar.h0, ar.v0, ar.h1, ar.v1, arena_style(), "arena");
   for (std::size_t i = 0; i < data.scene.obstacles.size(); ++i) {
     const Obstacle& o = data.scene.obstacles[i];
     if (data.scene.inflation > 0.0) {
-      const Rect2 r = project(data.scene.inflated(i), view);
-      c.rect(r.h0, r.v0, r.h1, r.v1, inflated_style(), o.name + " inflated");
+      Rect2 r = project(data.scene.inflated(i), view);
+      if (clip(r, w)) c.rect(r.h0, r.v0, r.h1, r.v1, inflated_style(), o.name + " inflated");
     }
   }
   for (const Obstacle& o : data.scene.obstacles) {
-    const Rect2 r = project(o.box, view);
-    c.rect(r.h0, r.v0, r.h1, r.v1, obstacle_style(), o.name);
+    Rect2 r = project(o.box, view);
+    if (clip(r, w)) c.rect(r.h0, r.v0, r.h1, r.v1, obstacle_style(), o.name);
   }
   c.end_group();
 
@@ -148,12 +159,8 @@ std::string flight_figure_svg(const FlightFigureData& data, PlaneView view,
     c.begin_group("tubes");
     for (const FigureBox& b : data.tubes) {
       Rect2 r = project(b.box, view);
-      // Clip to the window (a diverged 15 s tube can cover many metres).
-      r.h0 = std::max(r.h0, w.h_min);
-      r.v0 = std::max(r.v0, w.v_min);
-      r.h1 = std::min(r.h1, w.h_max);
-      r.v1 = std::min(r.v1, w.v_max);
-      if (!(r.h0 <= r.h1 && r.v0 <= r.v1)) continue;  // outside the window, or NaN
+      // Clipped to the window (a diverged 15 s tube can cover many metres).
+      if (!clip(r, w)) continue;  // outside the window, or NaN
       c.rect(r.h0, r.v0, r.h1, r.v1, tube_style(b.verdict));
       (b.verdict == BoxVerdict::kFree ? free_boxes
        : b.verdict == BoxVerdict::kCollision ? collision_boxes
@@ -166,8 +173,8 @@ std::string flight_figure_svg(const FlightFigureData& data, PlaneView view,
   if (!data.tubes.empty()) {
     c.begin_group("obstacle-outlines");
     for (const Obstacle& o : data.scene.obstacles) {
-      const Rect2 r = project(o.box, view);
-      c.rect(r.h0, r.v0, r.h1, r.v1, style("none", 1.0, "#111", 1.2, "obstacle-outline"));
+      Rect2 r = project(o.box, view);
+      if (clip(r, w)) c.rect(r.h0, r.v0, r.h1, r.v1, style("none", 1.0, "#111", 1.2, "obstacle-outline"));
     }
     c.end_group();
   }
@@ -187,7 +194,17 @@ std::string flight_figure_svg(const FlightFigureData& data, PlaneView view,
   if (!data.trajectory.empty()) {
     std::vector<std::pair<double, double>> pts;
     pts.reserve(data.trajectory.size());
-    for (const Vec3& p : data.trajectory) pts.push_back(project(p, view));
+    // Points closer than a pixel to the last one drawn are left out (a 95 Hz
+    // log has many per pixel); the first and the last are always drawn.
+    const double min_px = 1.0;
+    for (std::size_t k = 0; k < data.trajectory.size(); ++k) {
+      const auto p = project(data.trajectory[k], view);
+      if (!pts.empty() && k + 1 < data.trajectory.size() &&
+          std::hypot(c.px(p.first) - c.px(pts.back().first), c.py(p.second) - c.py(pts.back().second)) < min_px) {
+        continue;
+      }
+      pts.push_back(p);
+    }
     c.polyline(pts, trajectory_style());
   }
 
@@ -208,10 +225,10 @@ std::string flight_figure_svg(const FlightFigureData& data, PlaneView view,
     }
     if (!data.tree.empty()) legend.push_back({"tree", tree_style(), true});
     if (!data.path.empty()) legend.push_back({"planned path", path_style(), true});
-    // Swatches at the opacity that many overlapping boxes reach.
+    // Swatches with a visible fill (the boxes themselves are outlines).
     auto swatch = [](BoxVerdict v) {
       SvgStyle s = tube_style(v);
-      s.fill_opacity = 0.5;
+      s.fill_opacity = 0.35;
       return s;
     };
     if (free_boxes > 0) legend.push_back({"tube box", swatch(BoxVerdict::kFree), false});
@@ -222,6 +239,65 @@ std::string flight_figure_svg(const FlightFigureData& data, PlaneView view,
     if (!data.trajectory.empty()) legend.push_back({"measured trajectory", trajectory_style(), true});
     c.legend(legend);
   }
+  return inline_svg ? c.svg_element(false) : c.document();
+}
+
+std::string clearance_figure_svg(const ClearanceFigureData& data, const FigureOptions& options, bool inline_svg) {
+  double cmax = 0.0;
+  for (const ClearanceSeries& s : data.series) {
+    for (const auto& [t, c] : s.points) {
+      if (std::isfinite(c)) cmax = std::max(cmax, c);
+    }
+  }
+  cmax = cmax > 0.0 ? 1.1 * cmax : 0.1;
+  const double t_end = data.t_end > 0.0 && std::isfinite(data.t_end) ? data.t_end : 1.0;
+  const double height_px = 220.0;
+  // Room under the axis for the tick rows of alarms and failures, one per series.
+  const double ticks_px = 8.0 * static_cast<double>(data.series.size());
+  SvgCanvas c = SvgCanvas::chart({0.0, t_end, 0.0, cmax}, options.plot_width_px / t_end, height_px / cmax, 60.0, 20.0,
+                                 40.0, 50.0 + ticks_px);
+  static const char* kColours[] = {"#1f6fd1", "#2e9e5b", "#d18a1f", "#8a4fd1", "#555555"};
+  std::vector<LegendEntry> legend;
+  const double below = c.py(0.0) + 44.0;
+  for (std::size_t k = 0; k < data.series.size(); ++k) {
+    const ClearanceSeries& s = data.series[k];
+    const SvgStyle line = style("none", 1.0, kColours[k % 5], 1.4, "clearance");
+    std::vector<std::pair<double, double>> pts;
+    for (const auto& [t, cl] : s.points) {
+      if (!std::isfinite(t)) continue;
+      pts.push_back({std::clamp(t, 0.0, t_end), std::isfinite(cl) ? std::clamp(cl, 0.0, cmax) : cmax});
+    }
+    c.begin_group("clearance-series");
+    c.polyline(pts, line);
+    // Ticks less than 5 px apart are drawn as one run (a long alarm is one bar).
+    auto ticks = [&](std::vector<double> times, const char* colour, const char* cls) {
+      std::sort(times.begin(), times.end());
+      const double y = below + 8.0 * static_cast<double>(k);
+      double run_lo = 0.0, run_hi = -1.0;
+      auto flush = [&] {
+        if (run_hi >= run_lo) c.rect_px(run_lo - 0.75, y, run_hi - run_lo + 1.5, 6.0, style(colour, 1.0, "none", 0.0, cls));
+      };
+      for (const double t : times) {
+        if (!(t >= 0.0 && t <= t_end)) continue;
+        const double x = c.px(t);
+        if (run_hi >= run_lo && x - run_hi < 5.0) {
+          run_hi = x;
+          continue;
+        }
+        flush();
+        run_lo = run_hi = x;
+      }
+      flush();
+    };
+    ticks(s.alarms, "#d00000", "alarm");
+    ticks(s.failures, "#000000", "model-failure");
+    c.end_group();
+    legend.push_back({s.label, line, true});
+  }
+  c.axes("tube start (s); ticks below: alarms (red), model failures (black), a row per horizon",
+         "clearance (m)");
+  if (!data.title.empty()) c.title(data.title);
+  if (options.legend && !legend.empty()) c.legend(legend);
   return inline_svg ? c.svg_element(false) : c.document();
 }
 

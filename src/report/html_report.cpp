@@ -1,6 +1,8 @@
 #include "tubewatch/report/html_report.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <system_error>
 
 #include "tubewatch/core/error.hpp"
@@ -13,12 +15,18 @@
 namespace tubewatch {
 namespace {
 
-// One figure of the report: its file stem, caption, data and view.
+// One figure of the report: its file stem, caption, data and view (a flight
+// figure), or a clearance plot.
 struct FigureSpec {
   std::string stem;
   std::string caption;
   FlightFigureData data;
-  PlaneView view;
+  PlaneView view = PlaneView::kTopXY;
+  std::optional<ClearanceFigureData> clearance;
+
+  std::string svg(const FigureOptions& o, bool inline_svg) const {
+    return clearance ? clearance_figure_svg(*clearance, o, inline_svg) : flight_figure_svg(data, view, o, inline_svg);
+  }
 };
 
 std::string horizon_text(double h) { return format_number(h, 3) + " s"; }
@@ -36,7 +44,7 @@ std::vector<FigureSpec> figure_specs(const ReportInput& in) {
     d.title = std::string("Flight, ") + (v == PlaneView::kTopXY ? "top view (x-y)" : "side view (x-z)");
     out.push_back({std::string("flight-") + view_name(v),
                    "Planned path (blue), measured trajectory (red), obstacles raw and inflated.",
-                   std::move(d), v});
+                   std::move(d), v, std::nullopt});
   }
   for (const ReportTubeSet& t : in.tube_sets) {
     for (const PlaneView v : {PlaneView::kTopXY, PlaneView::kSideXZ}) {
@@ -48,8 +56,35 @@ std::vector<FigureSpec> figure_specs(const ReportInput& in) {
                          view_name(v),
                      std::to_string(t.boxes.size()) + " tube boxes (" + t.mode + ", horizon " +
                          horizon_text(t.horizon_s) + "), measured trajectory in red.",
-                     std::move(d), v});
+                     std::move(d), v, std::nullopt});
     }
+  }
+  // A clearance plot per mode: every tube of every horizon (the viewer's sets).
+  std::vector<std::string> modes;
+  for (const ViewerTubeSet& s : in.viewer.sets) {
+    if (std::find(modes.begin(), modes.end(), s.mode) == modes.end()) modes.push_back(s.mode);
+  }
+  for (const std::string& mode : modes) {
+    ClearanceFigureData cd;
+    cd.title = "Clearance of the tubes, " + mode;
+    cd.t_end = in.viewer.t.empty() ? 0.0 : in.viewer.t.back();
+    for (const ViewerTubeSet& s : in.viewer.sets) {
+      if (s.mode != mode) continue;
+      ClearanceSeries cs;
+      cs.label = horizon_text(s.horizon_s);
+      for (const ViewerTube& t : s.tubes) {
+        cs.points.push_back({t.t_start, t.clearance_m});
+        if (t.alarm) cs.alarms.push_back(t.t_start);
+        if (t.model_failure) cs.failures.push_back(t.t_start);
+      }
+      cd.series.push_back(std::move(cs));
+    }
+    FigureSpec f;
+    f.stem = "clearance-" + slug(mode);
+    f.caption = "Least distance of each tube (" + mode +
+                ") to an inflated obstacle, against its start time; 0 where the monitor flags a possible collision.";
+    f.clearance = std::move(cd);
+    out.push_back(std::move(f));
   }
   for (const ReportTree& tr : in.trees) {
     for (const PlaneView v : {PlaneView::kTopXY, PlaneView::kSideXZ}) {
@@ -61,7 +96,7 @@ std::vector<FigureSpec> figure_specs(const ReportInput& in) {
       out.push_back({"tree-" + slug(tr.name == "RRT*" ? std::string("rrtstar") : tr.name) + '-' +
                          view_name(v),
                      tr.name + ": " + std::to_string(tr.edges.size()) + " edges and the path found.",
-                     std::move(d), v});
+                     std::move(d), v, std::nullopt});
     }
   }
   return out;
@@ -73,7 +108,10 @@ table{border-collapse:collapse;margin:.6em 0}th,td{border:1px solid #bbb;padding
 th{background:#eee}td.text,th.text{text-align:left}td.yes{color:#b00000;font-weight:bold}td.no{color:#006000}
 td.paper{color:#666;font-style:italic}pre{background:#f4f4f4;padding:.8em;overflow-x:auto}
 .figures{display:flex;flex-wrap:wrap;gap:1em}figure{margin:0}figcaption{font-size:.85em;color:#555;max-width:700px}
-footer{margin-top:2em;font-size:.8em;color:#777})";
+footer{margin-top:2em;font-size:.8em;color:#777}
+.tw-viewer{max-width:1100px}.tw-view{width:100%;border:1px solid #ccc}.tw-bar{margin:.4em 0}
+.tw-bar>*{margin-right:.6em}.tw-layers{font-size:.85em}.tw-info{font-size:.9em;margin:.3em 0}
+.tw-timeline{width:100%;border:1px solid #ccc;cursor:pointer}.note{font-size:.85em;color:#555})";
 
 std::string td(const std::string& text, const char* cls = nullptr) {
   std::string s = "<td";
@@ -142,6 +180,7 @@ std::string render_report_html(const ReportInput& in) {
        "c_sub: fraction where it lies inside (paper, eq. 7). Width: largest side of a "
        "compared tube box.</p>\n";
   h += score_table(in) + "</section>\n";
+  h += viewer_section_html(in, in.viewer);
   h += "<section id=\"model\">\n<h2>Model</h2>\n" + kv_table(in.model, "model");
   if (!in.model_text.empty()) h += "<pre class=\"model-text\">" + xml_escape(in.model_text) + "</pre>\n";
   h += "</section>\n";
@@ -150,7 +189,7 @@ std::string render_report_html(const ReportInput& in) {
   h += "<section id=\"figures\">\n<h2>Figures</h2>\n<div class=\"figures\">\n";
   for (const FigureSpec& f : figs) {
     h += "<figure id=\"fig-" + xml_escape(f.stem) + "\">\n" +
-         flight_figure_svg(f.data, f.view, in.figure_options, true) + "<figcaption>" +
+         f.svg(in.figure_options, true) + "<figcaption>" +
          xml_escape(f.caption) + " (" + xml_escape(f.stem) + ".svg)</figcaption>\n</figure>\n";
   }
   h += "</div>\n</section>\n";
@@ -170,7 +209,7 @@ ReportFiles write_report(const std::filesystem::path& dir, const ReportInput& in
   const std::string html = render_report_html(in);
   std::vector<std::pair<std::filesystem::path, std::string>> svgs;
   for (const FigureSpec& f : figure_specs(in)) {
-    svgs.emplace_back(dir / (f.stem + ".svg"), flight_figure_svg(f.data, f.view, in.figure_options));
+    svgs.emplace_back(dir / (f.stem + ".svg"), f.svg(in.figure_options, false));
   }
   ReportFiles out;
   for (const auto& [p, text] : svgs) {

@@ -1,6 +1,8 @@
 #include "tubewatch/report/monitor_report.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "tubewatch/monitoring/paper_reference.hpp"
@@ -21,6 +23,22 @@ AlignedBox to_aligned(const PositionBox& b) {
   return {{b[0].lb(), b[1].lb(), b[2].lb()}, {b[0].ub(), b[1].ub(), b[2].ub()}};
 }
 
+// The colour rule of a tube box: kCollision when it meets an inflated obstacle,
+// else kLeavesArena when it is not inside the arena, else kFree.
+struct BoxColouring {
+  std::vector<PositionBox> obstacles;
+  PositionBox arena;
+  BoxColouring(const Scene& scene, double inflation_m) : arena(to_position_box(scene.arena)) {
+    for (const Obstacle& o : scene.obstacles) obstacles.push_back(to_position_box(o.box.inflated(inflation_m)));
+  }
+  BoxVerdict operator()(const PositionBox& b) const {
+    for (const PositionBox& o : obstacles) {
+      if (boxes_meet(b, o)) return BoxVerdict::kCollision;
+    }
+    return box_inside(b, arena) ? BoxVerdict::kFree : BoxVerdict::kLeavesArena;
+  }
+};
+
 }  // namespace
 
 std::vector<FigureBox> tube_figure_boxes(const HorizonResult& h, const Scene& scene, double inflation_m,
@@ -28,15 +46,7 @@ std::vector<FigureBox> tube_figure_boxes(const HorizonResult& h, const Scene& sc
   std::size_t total = 0;
   for (const MonitoredTube& t : h.tubes) total += std::max<std::size_t>(t.steps.size(), 1);
   const std::size_t every = (max_boxes > 0 && total > max_boxes) ? (total + max_boxes - 1) / max_boxes : 1;
-  std::vector<PositionBox> obstacles;
-  for (const Obstacle& o : scene.obstacles) obstacles.push_back(to_position_box(o.box.inflated(inflation_m)));
-  const PositionBox arena = to_position_box(scene.arena);
-  auto verdict = [&](const PositionBox& b) {
-    for (const PositionBox& o : obstacles) {
-      if (boxes_meet(b, o)) return BoxVerdict::kCollision;
-    }
-    return box_inside(b, arena) ? BoxVerdict::kFree : BoxVerdict::kLeavesArena;
-  };
+  const BoxColouring verdict(scene, inflation_m);
   std::vector<FigureBox> out;
   std::size_t n = 0;
   for (const MonitoredTube& t : h.tubes) {
@@ -50,6 +60,65 @@ std::vector<FigureBox> tube_figure_boxes(const HorizonResult& h, const Scene& sc
         out.push_back({to_aligned(t.steps[k].over_step), verdict(t.steps[k].over_step)});
       }
     }
+  }
+  return out;
+}
+
+ViewerTubeSet viewer_tube_set(const HorizonResult& h, const Scene& scene, double inflation_m, double t0) {
+  std::vector<AlignedBox> obstacles;
+  for (const Obstacle& o : scene.obstacles) obstacles.push_back(o.box.inflated(inflation_m));
+  const BoxColouring verdict(scene, inflation_m);
+  ViewerTubeSet out;
+  out.horizon_s = h.horizon_s;
+  out.mode = to_string(h.mode);
+  for (const MonitoredTube& t : h.tubes) {
+    ViewerTube v;
+    v.t_start = t.t_start - t0;
+    v.alarm = t.collision.possible;
+    v.model_failure = t.model_contradicted;
+    for (const Comparison& c : t.comparisons) v.model_failure = v.model_failure || !c.inside;
+    auto add = [&](const PositionBox& b, double t_end) {
+      v.boxes.push_back(to_aligned(b));
+      v.box_t_end.push_back(t_end - t0);
+      v.verdicts.push_back(verdict(b));
+    };
+    if (t.steps.empty()) add(t.start_box, t.t_start);
+    for (const PositionStep& s : t.steps) add(s.over_step, s.t1);
+    v.clearance_m = std::numeric_limits<double>::infinity();
+    for (const AlignedBox& b : v.boxes) {
+      for (const AlignedBox& o : obstacles) v.clearance_m = std::min(v.clearance_m, box_gap(b, o));
+    }
+    if (v.alarm) v.clearance_m = 0.0;
+    out.tubes.push_back(std::move(v));
+  }
+  return out;
+}
+
+std::vector<FigureBox> tube_figure_outlines(const ViewerTubeSet& set, std::size_t max_tubes, std::size_t max_boxes) {
+  const std::size_t n = set.tubes.size();
+  std::vector<std::size_t> chosen;
+  if (n > 0 && max_tubes > 0) {
+    // The first and the last flagged tubes, then instants spread over the flight.
+    std::size_t first = n, last = n;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!set.tubes[k].alarm) continue;
+      if (first == n) first = k;
+      last = k;
+    }
+    if (first < n) chosen.push_back(first);
+    if (last < n && last != first && chosen.size() < max_tubes) chosen.push_back(last);
+    const std::size_t even = max_tubes - chosen.size();
+    for (std::size_t j = 0; j < even; ++j) {
+      chosen.push_back(even == 1 ? n / 2 : j * (n - 1) / (even - 1));
+    }
+    std::sort(chosen.begin(), chosen.end());
+    chosen.erase(std::unique(chosen.begin(), chosen.end()), chosen.end());
+  }
+  const std::size_t per_tube = chosen.empty() ? 0 : std::max<std::size_t>(1, max_boxes / chosen.size());
+  std::vector<FigureBox> out;
+  for (const std::size_t k : chosen) {
+    const ViewerTube t = merged_tube(set.tubes[k], per_tube);
+    for (std::size_t j = 0; j < t.boxes.size(); ++j) out.push_back({t.boxes[j], t.verdicts[j]});
   }
   return out;
 }
@@ -106,8 +175,14 @@ ReportInput report_from_monitor(const MonitorResult& r, const FlightLog& log, co
   }
   const double inflation = r.settings.inflation_m.value_or(scene.inflation);
   in.scene.inflation = inflation;
-  for (const HorizonResult& h : r.horizons) {
-    in.tube_sets.push_back({h.horizon_s, to_string(h.mode), tube_figure_boxes(h, scene, inflation, max_boxes_per_set)});
+  const double t0 = log.samples.empty() ? 0.0 : log.samples.front().t;
+  for (const FlightSample& s : log.samples) in.viewer.t.push_back(s.t - t0);
+  for (const HorizonResult& h : r.horizons) in.viewer.sets.push_back(viewer_tube_set(h, scene, inflation, t0));
+  for (std::size_t k = 0; k < r.horizons.size(); ++k) {
+    const HorizonResult& h = r.horizons[k];
+    in.tube_sets.push_back({h.horizon_s, to_string(h.mode),
+                            max_boxes_per_set == 0 ? tube_figure_boxes(h, scene, inflation, 0)
+                                                   : tube_figure_outlines(in.viewer.sets[k], 4, max_boxes_per_set)});
     ReportScoreRow row;
     row.horizon_s = h.horizon_s;
     row.mode = to_string(h.mode);

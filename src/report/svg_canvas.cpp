@@ -24,7 +24,7 @@ std::string format_number(double v, int decimals) {
 
 SvgCanvas::SvgCanvas(WorldWindow world, double px_per_m, double margin_left, double margin_right,
                      double margin_top, double margin_bottom)
-    : world_(world), scale_(px_per_m), left_(margin_left), top_(margin_top) {
+    : world_(world), scale_(px_per_m), yscale_(px_per_m), left_(margin_left), top_(margin_top) {
   const bool finite = std::isfinite(world.x_min) && std::isfinite(world.x_max) &&
                       std::isfinite(world.y_min) && std::isfinite(world.y_max);
   if (!finite || !(world.x_min < world.x_max) || !(world.y_min < world.y_max)) {
@@ -38,6 +38,15 @@ SvgCanvas::SvgCanvas(WorldWindow world, double px_per_m, double margin_left, dou
   }
   width_ = margin_left + (world.x_max - world.x_min) * px_per_m + margin_right;
   height_ = margin_top + (world.y_max - world.y_min) * px_per_m + margin_bottom;
+}
+
+SvgCanvas SvgCanvas::chart(WorldWindow world, double px_per_x, double px_per_y, double margin_left,
+                           double margin_right, double margin_top, double margin_bottom) {
+  SvgCanvas c(world, px_per_x, margin_left, margin_right, margin_top, margin_bottom);
+  if (!(px_per_y > 0.0) || !std::isfinite(px_per_y)) throw SettingError("SvgCanvas: pixels per unit must be positive");
+  c.yscale_ = px_per_y;
+  c.height_ = margin_top + (world.y_max - world.y_min) * px_per_y + margin_bottom;
+  return c;
 }
 
 void SvgCanvas::open_shape(std::string_view tag, const SvgStyle& s) {
@@ -62,13 +71,19 @@ void SvgCanvas::rect(double x0, double y0, double x1, double y1, const SvgStyle&
   const double ya = std::min(y0, y1), yb = std::max(y0, y1);
   open_shape("rect", style);
   body_ += " x=\"" + format_number(px(xa)) + "\" y=\"" + format_number(py(yb)) + "\" width=\"" +
-           format_number((xb - xa) * scale_) + "\" height=\"" + format_number((yb - ya) * scale_) +
+           format_number((xb - xa) * scale_) + "\" height=\"" + format_number((yb - ya) * yscale_) +
            '"';
   if (title.empty()) {
     body_ += "/>\n";
   } else {
     body_ += "><title>" + xml_escape(title) + "</title></rect>\n";
   }
+}
+
+void SvgCanvas::rect_px(double x, double y, double w, double h, const SvgStyle& style) {
+  open_shape("rect", style);
+  body_ += " x=\"" + format_number(x) + "\" y=\"" + format_number(y) + "\" width=\"" + format_number(w) +
+           "\" height=\"" + format_number(h) + "\"/>\n";
 }
 
 void SvgCanvas::line(double x0, double y0, double x1, double y1, const SvgStyle& style) {

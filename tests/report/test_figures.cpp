@@ -102,9 +102,13 @@ TEST(FlightFigure, BoxesAndTrajectoryMapBackToWorldCoordinates) {
       const std::string pair = pts.substr(pos, sp == std::string::npos ? std::string::npos : sp - pos);
       const auto comma = pair.find(',');
       ASSERT_NE(comma, std::string::npos);
-      const Vec3 p = d.trajectory.at(n);
-      EXPECT_NEAR(to_h(std::stod(pair.substr(0, comma))), p.x, 2 * tol);
-      EXPECT_NEAR(to_v(std::stod(pair.substr(comma + 1))), view == PlaneView::kTopXY ? p.y : p.z, 2 * tol);
+      // The drawn points are trajectory points in order (sub-pixel neighbours left out).
+      const double h = to_h(std::stod(pair.substr(0, comma))), v = to_v(std::stod(pair.substr(comma + 1)));
+      auto near = [&](const Vec3& p) {
+        return std::fabs(h - p.x) <= 2 * tol && std::fabs(v - (view == PlaneView::kTopXY ? p.y : p.z)) <= 2 * tol;
+      };
+      while (n < d.trajectory.size() && !near(d.trajectory[n])) ++n;
+      ASSERT_LT(n, d.trajectory.size()) << "a drawn point that is no trajectory point: " << pair;
       ++n;
       pos = sp == std::string::npos ? pts.size() : sp + 1;
     }

@@ -13,6 +13,7 @@
 #include "tubewatch/models/uncertain_model.hpp"
 #include "tubewatch/report/html_report.hpp"
 #include "tubewatch/report/monitor_report.hpp"
+#include "tubewatch/report/viewer_assets.hpp"
 #include "tubewatch/scene/default_scene.hpp"
 #include "xml_check.hpp"
 
@@ -75,9 +76,25 @@ TEST(HtmlReport, IsOneWellFormedSelfContainedDocument) {
   const std::string html = render_report_html(in);
   auto root = XmlParser::parse(html);  // polyglot HTML: well-formed XML
   EXPECT_EQ(root->name, "html");
-  // Self-contained: no URL, no external resource, no script.
-  for (const char* bad : {"http://", "https://", "src=", "href=", "<script", "<link", "url("}) {
-    EXPECT_EQ(html.find(bad), std::string::npos) << bad;
+  // Self-contained: no URL and no external resource outside the inline scripts
+  // (three.js names the XHTML namespace in a string), and every script inline.
+  std::string own = html;
+  for (auto at = own.find("<script"); at != std::string::npos; at = own.find("<script", at + 1)) {
+    const auto open_end = own.find('>', at);
+    ASSERT_NE(open_end, std::string::npos);
+    EXPECT_EQ(own.substr(at, open_end - at).find("src"), std::string::npos) << "a script that is not inline";
+    const auto end = own.find("</script>", open_end);
+    ASSERT_NE(end, std::string::npos);
+    own.erase(open_end + 1, end - open_end - 1);
+  }
+  for (const char* bad : {"http://", "https://", "src=", "href=", "<link", "url("}) {
+    EXPECT_EQ(own.find(bad), std::string::npos) << bad;
+  }
+  // The viewer is there when the build bundled it, and then it is complete.
+  EXPECT_EQ(html.find("id=\"tw-three\"") != std::string::npos, viewer_bundled());
+  if (viewer_bundled()) {
+    EXPECT_NE(html.find(std::string(viewer_three_js().substr(0, 200))), std::string::npos);
+    EXPECT_NE(html.find("export async function startViewer"), std::string::npos);
   }
   EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
   // Figures: flight (2 views) + 2 tube sets x 2 views + 1 tree x 2 views.

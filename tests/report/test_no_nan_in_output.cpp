@@ -63,7 +63,13 @@ TEST(NoNanInOutput, TheReportSaysDashAndUnbounded) {
   diverged.max_width_m = kInf;
   in.scores = {none, diverged};
   const std::string html = render_report_html(in);
-  expect_no_nan_or_inf(html);
+  // The report's own text: the bundled three.js (inline script) says NaN itself.
+  std::string own = html;
+  for (auto at = own.find("<script"); at != std::string::npos; at = own.find("<script", at)) {
+    const auto end = own.find("</script>", at);
+    own.erase(at, end == std::string::npos ? std::string::npos : end + 9 - at);
+  }
+  expect_no_nan_or_inf(own);
   EXPECT_NE(html.find("unbounded"), std::string::npos);
 }
 

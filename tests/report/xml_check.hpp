@@ -3,7 +3,8 @@
 // HTML that tubewatch writes are meant to be well-formed XML (the HTML is written
 // in the polyglot style: void elements self-closed), so this parses them into a
 // tree or says where they are broken. It accepts the XML declaration, a DOCTYPE,
-// comments, elements with quoted attributes, text and the five predefined entity
+// comments, elements with quoted attributes, text (a <script>'s is raw, as in HTML)
+// and the five predefined entity
 // references plus numeric ones; it rejects a raw '<' or '&' in text or in an
 // attribute, duplicate attributes, unbalanced or crossed tags, and more than one root.
 #include <cstddef>
@@ -162,6 +163,14 @@ class XmlParser {
       if (e->attrs.count(an) != 0) fail("duplicate attribute " + an);
       e->attrs[an] = decode(d_.substr(i_, end - i_));
       i_ = end + 1;
+    }
+    if (e->name == "script") {
+      // HTML's raw text element: everything up to "</script" is its text, verbatim
+      // (the report's inline three.js and viewer hold '<' and '&').
+      const auto end = d_.find("</script", i_);
+      if (end == std::string_view::npos) fail("unclosed <script>");
+      e->text = std::string(d_.substr(i_, end - i_));
+      i_ = end;
     }
     for (;;) {
       if (i_ >= d_.size()) fail("unclosed element <" + e->name + ">");

@@ -2,7 +2,9 @@
 // The paper's figures as SVG: a top view (x-y) or a side view (x-z) of the arena
 // with the obstacles (raw, filled, and inflated, dashed), the planned path and
 // its way points, tube boxes (yellow, semi-transparent, coloured by verdict),
-// the measured trajectory (red), and planner trees (the paper's figures 2 and 3).
+// the measured trajectory (red), and planner trees (the paper's figures 2 and 3);
+// and the clearance of the tubes against time. Everything is clipped to the
+// axes' window.
 //
 // Built on SvgCanvas only: nothing here depends on the monitor's or the
 // planner's types, so the CLI, the demo and the tests all feed it plain data
@@ -12,6 +14,7 @@
 // projections).
 #include <cstddef>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tubewatch/geometry/aligned_box.hpp"
@@ -86,6 +89,26 @@ struct PlaneWindow {
 };
 PlaneWindow figure_window(const FlightFigureData& data, PlaneView view,
                           const FigureOptions& options = {});
+
+/// One line of a clearance plot: a horizon's tubes, by start time.
+struct ClearanceSeries {
+  std::string label;                               ///< "1 s", ...
+  std::vector<std::pair<double, double>> points;   ///< (tube start s, least distance to an inflated obstacle m)
+  std::vector<double> alarms;                      ///< start times of the tubes flagged "collision possible"
+  std::vector<double> failures;                    ///< start times of the tubes the flight left (model failure)
+};
+
+struct ClearanceFigureData {
+  std::vector<ClearanceSeries> series;
+  double t_end = 0.0;  ///< the time axis' end, s
+  std::string title;
+};
+
+/// Clearance against time, a line per horizon, alarms (red) and model failures
+/// (black) ticked under the axis. The vertical axis is clipped at the largest
+/// finite clearance (infinite ones, no obstacle in the scene, drawn at the top).
+std::string clearance_figure_svg(const ClearanceFigureData& data, const FigureOptions& options = {},
+                                 bool inline_svg = false);
 
 /// "top" or "side", for file names.
 const char* view_name(PlaneView view) noexcept;

@@ -1,7 +1,8 @@
 #pragma once
-// The HTML report: ONE self-contained file (inline SVG, inline CSS, no script,
-// no URL of any kind) with the figures, the score table per horizon and mode,
-// the model and the run's settings. The inputs are plain data (ReportInput), so
+// The HTML report: ONE self-contained file (inline SVG, inline CSS, the 3-D
+// viewer's scripts inline when the build bundled it, no URL of any kind) with
+// the 3-D viewer, the figures, the score table per horizon and mode, the model
+// and the run's settings. The inputs are plain data (ReportInput), so
 // that the monitor, the demo and the tests fill them without this layer knowing
 // their types.
 #include <cstddef>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "tubewatch/report/figures.hpp"
+#include "tubewatch/report/viewer_data.hpp"
 
 namespace tubewatch {
 
@@ -61,6 +63,9 @@ struct ReportInput {
   /// The run's settings as name/value lines (log file, sensor box, stride, ...).
   std::vector<std::pair<std::string, std::string>> settings;
   FigureOptions figure_options;
+  /// The 3-D viewer's tubes and the trajectory's times (empty sets: the viewer
+  /// shows the scene, the path, the trees and the flight).
+  ViewerData viewer;
 };
 
 /// The report as one HTML5 document. All text is escaped; the figures are the

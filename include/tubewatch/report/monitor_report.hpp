@@ -22,6 +22,19 @@ namespace tubewatch {
 std::vector<FigureBox> tube_figure_boxes(const HorizonResult& h, const Scene& scene,
                                          double inflation_m, std::size_t max_boxes = 0);
 
+/// The 3-D viewer's tubes of `h`: per tube its boxes over each step (coloured as
+/// tube_figure_boxes does), their end times, the tube's least distance to an
+/// inflated obstacle (0 when the monitor flagged it), its alarm and whether it
+/// failed (a comparison outside, or the model contradicted at its start). Times in
+/// s since `t0` (the log's first sample).
+ViewerTubeSet viewer_tube_set(const HorizonResult& h, const Scene& scene, double inflation_m, double t0);
+
+/// A few tubes of `set` for a static figure: the first and the last tube the
+/// monitor flagged, and instants spread evenly over the flight, `max_tubes` in
+/// all; each tube's steps merged into at most max_boxes / (tubes chosen) hulls
+/// (merged_tube: each hull encloses the steps it stands for).
+std::vector<FigureBox> tube_figure_outlines(const ViewerTubeSet& set, std::size_t max_tubes, std::size_t max_boxes);
+
 /// The model as name/value lines with units (affine: alpha and beta per axis or
 /// the matrix; lag: k, tau, beta_v, v_max), and its variation.
 std::vector<std::pair<std::string, std::string>> model_lines(const UncertainModel& model);
@@ -31,9 +44,11 @@ std::vector<std::pair<std::string, std::string>> model_lines(const UncertainMode
 /// `path` when given), one tube set and one score row per horizon, the model
 /// (and its YAML text when `model_yaml` is not empty), and the settings. With
 /// `paper_values`, the rows of the paper's horizons (1, 3, 12, 15 s, open loop)
-/// carry the paper's table (monitoring/paper_reference.hpp).
+/// carry the paper's table (monitoring/paper_reference.hpp). The figures' tubes:
+/// with `max_boxes_per_set` > 0, four tubes (tube_figure_outlines) in at most that
+/// many boxes; 0, every step of every tube. The viewer gets every tube.
 ReportInput report_from_monitor(const MonitorResult& result, const FlightLog& log, const Scene& scene,
                                 const std::vector<Vec3>& path = {}, bool paper_values = false,
-                                const std::string& model_yaml = {}, std::size_t max_boxes_per_set = 4000);
+                                const std::string& model_yaml = {}, std::size_t max_boxes_per_set = 100);
 
 }  // namespace tubewatch

@@ -52,12 +52,18 @@ class SvgCanvas {
   /// World to pixel (the formulas at the top of this file; plain doubles, not guaranteed:
   /// a drawing needs no enclosure).
   double px(double x) const noexcept { return left_ + (x - world_.x_min) * scale_; }
-  double py(double y) const noexcept { return top_ + (world_.y_max - y) * scale_; }
+  double py(double y) const noexcept { return top_ + (world_.y_max - y) * yscale_; }
+  /// A chart, not a map: `px_per_y` pixels per unit of the vertical axis (a
+  /// clearance in metres against a time in seconds), the rest as above.
+  static SvgCanvas chart(WorldWindow world, double px_per_x, double px_per_y, double margin_left = 60.0,
+                         double margin_right = 20.0, double margin_top = 40.0, double margin_bottom = 50.0);
 
   /// Axis-aligned rectangle with corners (x0, y0), (x1, y1) in world coordinates
   /// (in any order). `title` (optional) becomes an SVG <title> tooltip.
   void rect(double x0, double y0, double x1, double y1, const SvgStyle& style,
             std::string_view title = {});
+  /// Rectangle in pixels (top-left corner, width, height): marks outside the plot area.
+  void rect_px(double x, double y, double w, double h, const SvgStyle& style);
   /// Segment between two world points.
   void line(double x0, double y0, double x1, double y1, const SvgStyle& style);
   /// Open polyline through world points (nothing for fewer than 2 points).
@@ -99,7 +105,7 @@ class SvgCanvas {
  private:
   void open_shape(std::string_view tag, const SvgStyle& style);
   WorldWindow world_;
-  double scale_, left_, top_, width_, height_;
+  double scale_, yscale_, left_, top_, width_, height_;
   int open_groups_ = 0;
   std::string body_;
 };
