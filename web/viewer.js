@@ -231,6 +231,9 @@ export async function startViewer(THREE, root, data) {
     const colour = new THREE.Color();
     const pos = new Float32Array(n * 24 * 3), col = new Float32Array(n * 24 * 3);
     const B = s.boxes;
+    // A tube the flight left (a measurement outside it: the model failed) has black edges.
+    const failed = (s.status[k] & 2) !== 0;
+    const black = new THREE.Color(0x111111);
     for (let j = 0; j < n; ++j) {
       const o = 6 * (a + j);
       p.set((B[o] + B[o + 3]) / 2, (B[o + 1] + B[o + 4]) / 2, (B[o + 2] + B[o + 5]) / 2);
@@ -244,7 +247,8 @@ export async function startViewer(THREE, root, data) {
         pos[v] = B[o + (c & 1 ? 3 : 0)];
         pos[v + 1] = B[o + 1 + (c & 2 ? 3 : 0)];
         pos[v + 2] = B[o + 2 + (c & 4 ? 3 : 0)];
-        col[v] = colour.r; col[v + 1] = colour.g; col[v + 2] = colour.b;
+        const ec = failed ? black : colour;
+        col[v] = ec.r; col[v + 1] = ec.g; col[v + 2] = ec.b;
       }
     }
     tubeGroup.add(mesh);

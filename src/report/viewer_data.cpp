@@ -225,7 +225,8 @@ std::string viewer_section_html(const ReportInput& in, const ViewerData& data) {
   h += "<section id=\"viewer\">\n<h2>3-D viewer</h2>\n";
   h += "<p class=\"note\">Drag to orbit, right-drag or shift-drag to pan, wheel to zoom. The slider picks the "
        "measurement; the tube drawn is the one the monitor started last before it, box by box over its "
-       "horizon (yellow: safe, orange: may collide, violet: may leave the arena). Click the timeline to move. "
+       "horizon (yellow: safe, orange: may collide, violet: may leave the arena; black edges: the flight left "
+       "the tube, the model failed). Click the timeline to move. "
        "three.js " + std::string(viewer_three_version()) + " (MIT), bundled.</p>\n";
   h += "<div id=\"tw-viewer-root\" class=\"tw-viewer\"><p>The viewer needs JavaScript and WebGL.</p></div>\n";
   h += "<script type=\"application/json\" id=\"tw-data\">" + viewer_json(in, data) + "</script>\n";
