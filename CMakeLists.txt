@@ -18,6 +18,11 @@ option(TUBEWATCH_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(TUBEWATCH_BUILD_BENCH "Build the benchmarks in bench/" ON)
 option(TUBEWATCH_ROS "Build the ROS 1 parts (rosbag I/O, tubewatch_node)" OFF)
 option(TUBEWATCH_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; scripts/fuzz.sh)" OFF)
+option(TUBEWATCH_PYTHON "Build the Python module tubewatch._core (pybind11; `pip install .` sets it)" OFF)
+# Position-independent code always: the static libraries also go into the Python
+# module, and one setting for every build means switching TUBEWATCH_PYTHON on in a
+# tree (scripts/test.sh after scripts/demo.sh) rebuilds nothing but the module.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 # Soundness of the interval arithmetic rests on these flags (see
 # include/tubewatch/arithmetic/rounding.hpp): IEEE 754 double arithmetic with
@@ -111,6 +116,27 @@ target_link_libraries(tubewatch INTERFACE
   tubewatch_simulation tubewatch_models tubewatch_monitoring tubewatch_identification tubewatch_report tubewatch_tello
   tubewatch_mission tubewatch_pipeline)
 add_library(tubewatch::tubewatch ALIAS tubewatch)
+
+# ---------------------------------------------------------------------------
+# The Python module (python/, setup.py): pybind11 over the library.
+# ---------------------------------------------------------------------------
+if(TUBEWATCH_PYTHON)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG REQUIRED)
+  # NO_EXTRAS: no link-time optimisation (a minute of serial LTO on 2 cores).
+  pybind11_add_module(tubewatch_python MODULE NO_EXTRAS ${PROJECT_SOURCE_DIR}/python/src/module.cpp)
+  # The package assembled in build/python/tubewatch/ (the module beside the .py
+  # files): PYTHONPATH=build/python imports it; setup.py copies the module from there.
+  set_target_properties(tubewatch_python PROPERTIES OUTPUT_NAME _core
+                        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/tubewatch)
+  target_link_libraries(tubewatch_python PRIVATE tubewatch tubewatch_flags)
+  file(GLOB tw_py_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/python/tubewatch/*.py)
+  foreach(f IN LISTS tw_py_sources)
+    get_filename_component(n ${f} NAME)
+    add_custom_command(TARGET tubewatch_python POST_BUILD
+                       COMMAND ${CMAKE_COMMAND} -E copy_if_different ${f} ${CMAKE_BINARY_DIR}/python/tubewatch/${n})
+  endforeach()
+endif()
 
 # ---------------------------------------------------------------------------
 # The command-line program: a thin layer over the library.

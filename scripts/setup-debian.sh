@@ -19,6 +19,10 @@ packages=(
   # libboost_{serialization,filesystem,system}.so, shipped by these and not
   # pulled in by libompl-dev (bench/CMakeLists.txt leaves OMPL out without them)
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
+  # The Python package (python/, setup.py; issue 16): pybind11, a venv for
+  # `pip install .`, NumPy, and pytest and matplotlib for its tests and example
+  pybind11-dev python3-dev python3-venv python3-pip python3-setuptools python3-numpy python3-pytest
+  python3-matplotlib
 )
 ros_packages=(                           # ROS 1 (ros_comm 1.15) as Debian 12 ships it
   libroscpp-dev librosbag-dev librosbag-storage-dev        # C++: roscpp, rosbag's C++ API
@@ -47,7 +51,8 @@ done
 # configure time (web/package-lock.json pins it; cmake/Viewer.cmake), and the
 # browser test opens the report in headless Chromium. Checked by command, not by
 # package: a machine with Node.js from elsewhere (its own npm) keeps it.
-if ! command -v npm >/dev/null 2>&1; then packages+=(nodejs npm); fi
+# (ca-certificates: Debian's Node.js trusts the system's CA store, which a minimal root lacks)
+if ! command -v npm >/dev/null 2>&1; then packages+=(nodejs npm ca-certificates); fi
 if ! command -v chromium >/dev/null 2>&1; then packages+=(chromium); fi
 
 missing=()

@@ -9,7 +9,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup-debian.sh
 dir=build
-opts=(-DCMAKE_BUILD_TYPE=Release)
+# With the Python package (its pytest suite, pip install, the example: label python).
+opts=(-DCMAKE_BUILD_TYPE=Release -DTUBEWATCH_PYTHON=ON)
 if [[ "${1:-}" == "--sanitize" ]]; then
   dir=build-asan
   # -O1 -g1 (function names and line tables for the sanitizers' stack traces):

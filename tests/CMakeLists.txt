@@ -68,3 +68,23 @@ if(TUBEWATCH_HAVE_VIEWER)
                    ${CMAKE_CURRENT_BINARY_DIR}/viewer_in_chromium)
   set_tests_properties(viewer_in_chromium PROPERTIES LABELS "report" SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
+
+# The Python package (python/, issue 16): pytest against the CLI on the same
+# inputs (PYTHONPATH=build/python, where the module and the .py files are put),
+# `pip install .` into a venv, and the example script. Skipped (77) without
+# pytest or matplotlib, failed on a CI machine without them.
+if(TUBEWATCH_PYTHON)
+  set(tw_py_env "PYTHONPATH=${CMAKE_BINARY_DIR}/python" "TUBEWATCH_CLI=$<TARGET_FILE:tubewatch_cli>" "MPLBACKEND=Agg")
+  add_test(NAME python_pytest
+           COMMAND sh -c "${Python3_EXECUTABLE} -c 'import pytest' 2>/dev/null || { [ \"$CI\" = true ] && exit 1; echo 'SKIP: no pytest'; exit 77; }; exec ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests"
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  add_test(NAME python_example_paper_table
+           COMMAND sh -c "${Python3_EXECUTABLE} -c 'import matplotlib' 2>/dev/null || { [ \"$CI\" = true ] && exit 1; echo 'SKIP: no matplotlib'; exit 77; }; exec ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/paper_table.py --out ${CMAKE_CURRENT_BINARY_DIR}/paper_table_tube.png"
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  add_test(NAME python_pip_install COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/test-pip-install.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(python_pytest python_example_paper_table PROPERTIES ENVIRONMENT "${tw_py_env}")
+  set_tests_properties(python_pytest python_example_paper_table python_pip_install PROPERTIES
+                       LABELS "python" SKIP_RETURN_CODE 77 TIMEOUT 900)
+  # The install builds in the same tree: not beside the other Python tests.
+  set_tests_properties(python_pip_install PROPERTIES RUN_SERIAL TRUE)
+endif()
