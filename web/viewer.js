@@ -32,7 +32,7 @@ export function decode(json) {
   const d = typeof json === 'string' ? JSON.parse(json) : json;
   const out = {
     version: d.version, title: d.title, arena: d.arena, inflation: d.inflation,
-    obstacles: d.obstacles, path: d.path, t0: d.t0,
+    obstacles: d.obstacles, path: d.path, t0: d.t0, plans: d.plans || [], events: d.events || [],
     flight: { t: b64(d.flight.t, Float32Array), p: b64(d.flight.p, Float32Array) },
     trees: (d.trees || []).map((tr) => ({ name: tr.name, edges: b64(tr.edges, Float32Array) })),
     sets: d.sets.map((s) => ({
@@ -147,6 +147,16 @@ export async function startViewer(THREE, root, data) {
     p.add(new THREE.Points(g, new THREE.PointsMaterial({ color: 0x1f6fd1, size: 0.05 })));
   }
   group('trajectory').add(line(data.flight.p, 0xd12f2f));
+  // A mission's plans and replans, in order, lighter the older.
+  if (data.plans.length > 1) {
+    const g = group('plans');
+    data.plans.forEach((pl, i) => {
+      const l = line(new Float32Array(pl.flat()), 0x7a4fd1);
+      l.material.transparent = true;
+      l.material.opacity = 0.3 + 0.7 * (i + 1) / data.plans.length;
+      g.add(l);
+    });
+  }
   for (const tr of data.trees) {
     const g = new THREE.BufferGeometry();
     g.setAttribute('position', new THREE.BufferAttribute(tr.edges, 3));
@@ -195,6 +205,7 @@ export async function startViewer(THREE, root, data) {
 
   // The bar: set (mode and horizon), time slider, play, layers.
   const setSel = el('select', { 'aria-label': 'tube set' }, bar);
+  if (!data.sets.length) setSel.style.display = 'none';
   data.sets.forEach((s, i) => { const o = el('option', { value: String(i) }, setSel); o.textContent = s.mode + ', ' + s.horizon + ' s'; });
   const play = el('button', { type: 'button' }, bar);
   play.textContent = 'play';
@@ -275,15 +286,18 @@ export async function startViewer(THREE, root, data) {
   }
   const update = () => {
     const si = Number(setSel.value), s = data.sets[si];
-    const k = tubeAt(s, now);
+    const k = s ? tubeAt(s, now) : -1;
     showTube(si, k);
+    root.dataset.tube = String(k);
     const i = sampleAt(now), P = data.flight.p;
     if (P.length) marker.position.set(P[3 * i], P[3 * i + 1], P[3 * i + 2]);
     const st = k >= 0 ? s.status[k] : 0;
+    let last = null;
+    for (const e of data.events) if (e.t <= now) last = e;
     info.textContent = 't = ' + fmt(now, 2) + ' s' + (k >= 0
       ? ' | tube from ' + fmt(s.start[k], 2) + ' s, ' + (s.offset[k + 1] - s.offset[k]) + ' boxes, clearance ' +
         fmt(s.clearance[k]) + ' m' + (st & 1 ? ', collision possible' : ', safe') + (st & 2 ? ', left the model' : '')
-      : ' | no tube yet');
+      : (s ? ' | no tube yet' : '')) + (last ? ' | last event: ' + last.kind + ' at ' + fmt(last.t, 2) + ' s: ' + last.detail : '');
     draw();
     drawTimeline();
   };
@@ -323,13 +337,21 @@ export async function startViewer(THREE, root, data) {
     c.width = W; c.height = H;
     const g = c.getContext('2d');
     const sets = data.sets.filter((s) => s.mode === mode);
+    // Events (a mission's plans, replans, alarms, ...) as ticks on the top edge.
+    const EV = { plan: '#1f6fd1', replan: '#7a4fd1', alarm: '#d12f2f', 'model-failure': '#000000' };
+    for (const e of data.events) {
+      g.fillStyle = EV[e.kind] || '#999999';
+      g.fillRect(X(e.t) - 1, T - 6, 3, 14);
+    }
+    if (data.events.length) g.fillText('events: plan (blue), replan (violet), alarm (red), model failure (black)', L + 4, T + 20);
     let cmax = 0.05;
     for (const s of sets) for (const v of s.clearance) if (Number.isFinite(v)) cmax = Math.max(cmax, v);
     const Y = (v) => T + (H - T - Bm) * (1 - Math.min(v, cmax) / cmax);
     g.strokeStyle = '#999'; g.strokeRect(L, T, W - L - R, H - T - Bm);
     g.fillStyle = '#333'; g.font = '11px sans-serif';
     g.fillText(cmax.toFixed(2) + ' m', 2, T + 9); g.fillText('0', 30, H - Bm);
-    g.fillText('clearance of the tube to the nearest inflated obstacle (' + mode + '); ticks: alarms (red), model failures (black)', L + 4, H - 4);
+    g.fillText(sets.length ? 'clearance of the tube to the nearest inflated obstacle (' + mode + '); ticks: alarms (red), model failures (black)'
+                           : 'time (s): the mission\'s events', L + 4, H - 4);
     sets.forEach((s, j) => {
       g.strokeStyle = HCOL[j % HCOL.length]; g.beginPath();
       for (let k = 0; k < s.start.length; ++k) {
@@ -350,7 +372,8 @@ export async function startViewer(THREE, root, data) {
   const drawTimeline = () => {
     const H = timeline.height;
     tl.clearRect(0, 0, timeline.width, H);
-    tl.drawImage(background(data.sets[Number(setSel.value)].mode), 0, 0);
+    const cur = data.sets[Number(setSel.value)];
+    tl.drawImage(background(cur ? cur.mode : ''), 0, 0);
     tl.strokeStyle = '#d12f2f'; tl.beginPath(); tl.moveTo(X(now), T); tl.lineTo(X(now), H - Bm); tl.stroke();
   };
   timeline.addEventListener('click', (e) => {
@@ -362,6 +385,39 @@ export async function startViewer(THREE, root, data) {
   });
 
   function draw() { renderer.render(scene, camera); }
+
+  // The drawn frame's pixels (read in the same task as the draw, so no
+  // preserveDrawingBuffer is needed): the share not near white, and a checksum.
+  function pixels() {
+    draw();
+    const gl = renderer.getContext();
+    const w = gl.drawingBufferWidth, h = gl.drawingBufferHeight;
+    const px = new Uint8Array(w * h * 4);
+    gl.readPixels(0, 0, w, h, gl.RGBA, gl.UNSIGNED_BYTE, px);
+    let painted = 0, sum = 0;
+    for (let i = 0; i < px.length; i += 4) {
+      if (px[i] < 235 || px[i + 1] < 235 || px[i + 2] < 235) ++painted;
+      sum = (sum * 31 + px[i] + 7 * px[i + 1] + 13 * px[i + 2]) % 1000000007;
+    }
+    return { painted: painted / (w * h), sum };
+  }
+
+  function selfTest() {
+    const out = { sets: data.sets.length };
+    const s = data.sets[0];
+    if (!s || s.start.length < 2) return { ...out, painted: pixels().painted, note: 'no tubes to step through' };
+    const step = (t) => { slider.value = String(t); slider.dispatchEvent(new Event('input')); return { tube: shownTube, ...pixels() }; };
+    // Times just after two tubes' starts (the slider snaps to its 0.01 s step).
+    const n = s.start.length;
+    const a = step(s.start[Math.floor(n / 4)] + 0.011);
+    const b = step(s.start[Math.floor((3 * n) / 4)] + 0.011);
+    out.painted = a.painted;
+    out.tube_before = a.tube;
+    out.tube_after = b.tube;
+    out.tube_changed = a.tube !== b.tube;
+    out.pixels_changed = a.sum !== b.sum;
+    return out;
+  }
   const resize = () => {
     const w = view.clientWidth || 900, h = Math.round(w * 0.6);
     renderer.setSize(w, h, false);
@@ -376,7 +432,13 @@ export async function startViewer(THREE, root, data) {
   place();
   update();
   root.dataset.ready = 'true';
+  root.dataset.tube = String(shownTube);
+  const hash = typeof location !== 'undefined' ? location.hash : '';
+  // report.html#tw-selftest: the browser test's checks, in the page (results in
+  // data-selftest as JSON): the canvas is painted, and a slider step to a later
+  // tube changes the tube drawn and the pixels.
+  if (hash.includes('tw-selftest')) root.dataset.selftest = JSON.stringify(selfTest());
   // report.html#tw-play starts playing at once (the browser test uses it).
-  if (typeof location !== 'undefined' && location.hash.includes('tw-play')) play.click();
+  if (hash.includes('tw-play')) play.click();
   return { scene, layers, update };
 }

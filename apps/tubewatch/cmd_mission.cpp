@@ -12,6 +12,7 @@
 #include "tubewatch/core/error.hpp"
 #include "tubewatch/models/model_file.hpp"
 #include "tubewatch/mission/mission.hpp"
+#include "tubewatch/report/mission_report.hpp"
 #include "tubewatch/scene/default_scene.hpp"
 #include "tubewatch/scene/scene_file.hpp"
 #include "tubewatch/core/atomic_file.hpp"
@@ -66,7 +67,9 @@ void run(const MissionOptions& o) {
       full["plans"].push_back(pj);
     }
     write_file_atomically(std::filesystem::path(o.report) / "mission.json", full.dump(2) + "\n");
-    std::cerr << "tubewatch mission: report written to " << o.report << "/mission.json\n";
+    const ReportFiles files = write_report(o.report, report_from_mission(r, scene, st.pi.period(), model.name));
+    std::cerr << "tubewatch mission: report written to " << o.report << "/mission.json and " << files.html.string()
+              << '\n';
   }
   if (o.json) {
     std::cout << j.dump(2) << '\n';
@@ -89,7 +92,7 @@ const Registration register_mission{
        sub.add_option("--model", o->model, "Model: a preset (paper, paper-eq8, sim-drone) or a model YAML (default: the mission file's, or sim-drone: the simulated drone's identified model)");
        sub.add_option("--horizon", o->horizon, "Monitor horizon, s")->check(CLI::PositiveNumber);
        sub.add_option("--seed", o->seed, "Seed of the simulator and the planner");
-       sub.add_option("--report", o->report, "Folder to write mission.json (result, events, plans) into");
+       sub.add_option("--report", o->report, "Folder to write mission.json (result, events, plans) and report.html (the 3-D viewer: plans, replans, alarms, the flown trajectory) into");
        sub.add_flag("--json", o->json, "Print the result as one JSON object on stdout");
        sub.callback([o] { run(*o); });
      }}};

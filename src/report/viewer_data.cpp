@@ -216,6 +216,16 @@ std::string viewer_json(const ReportInput& in, const ViewerData& data) {
                     {"status", base64_of(status)}});
   }
   j["sets"] = sets;
+  nlohmann::json plans = nlohmann::json::array();
+  for (const std::vector<Vec3>& p : data.plans) {
+    nlohmann::json pj = nlohmann::json::array();
+    for (const Vec3& v : p) pj.push_back(vec(v));
+    plans.push_back(pj);
+  }
+  j["plans"] = plans;
+  nlohmann::json events = nlohmann::json::array();
+  for (const ViewerEvent& e : data.events) events.push_back({{"t", e.t}, {"kind", e.kind}, {"detail", e.detail}});
+  j["events"] = events;
   return script_safe(j.dump());
 }
 
@@ -236,16 +246,25 @@ std::string viewer_section_html(const ReportInput& in, const ViewerData& data) {
   h += viewer_app_js();
   h += "</script>\n";
   // Blob URLs make the inline texts importable modules, from file:// too.
+  // Errors anywhere in the page are counted on the root (data-errors), for the
+  // browser test, before anything else runs.
   h += "<script type=\"module\">\n"
+       "const root = document.getElementById('tw-viewer-root');\n"
+       "let errors = 0;\n"
+       "const count = (what) => { root.dataset.errors = String(++errors); root.dataset.lastError = String(what); };\n"
+       "const consoleError = console.error.bind(console);\n"
+       "console.error = (...a) => { count(a.join(' ')); consoleError(...a); };\n"
+       "window.addEventListener('error', (e) => count(e.message));\n"
+       "window.addEventListener('unhandledrejection', (e) => count(e.reason));\n"
        "const url = (id) => URL.createObjectURL(new Blob([document.getElementById(id).textContent], "
        "{type: 'text/javascript'}));\n"
-       "const root = document.getElementById('tw-viewer-root');\n"
        "try {\n"
        "  const THREE = await import(url('tw-three'));\n"
        "  const app = await import(url('tw-app'));\n"
        "  await app.startViewer(THREE, root, app.decode(document.getElementById('tw-data').textContent));\n"
        "} catch (e) {\n"
        "  root.dataset.error = String(e);\n"
+       "  count(e);\n"
        "  root.textContent = 'The 3-D viewer could not start: ' + e;\n"
        "}\n"
        "</script>\n</section>\n";

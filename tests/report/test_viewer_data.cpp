@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tubewatch/report/html_report.hpp"
+#include "tubewatch/report/mission_report.hpp"
 #include "tubewatch/report/viewer_assets.hpp"
 #include "tubewatch/report/viewer_data.hpp"
 
@@ -229,6 +230,28 @@ TEST(ViewerData, TheReportCarriesTheViewerWhenTheBuildBundledIt) {
   const auto b = html.find("</script>", a);
   const std::string json = html.substr(a + tag.size(), b - a - tag.size());
   EXPECT_TRUE(nlohmann::json::accept(json));
+}
+
+TEST(ViewerData, AMissionReportCarriesItsPlansEventsAndFlight) {
+  MissionResult r;
+  r.reached_goal = true;
+  r.plans = {{{-1, -1, 1}, {0, 0, 1}, {1, 1, 1}}, {{-0.5, -0.5, 1}, {1, 1, 1}}};
+  r.truth = {{-1, -1, 1}, {-0.9, -0.9, 1}, {-0.8, -0.8, 1}};
+  r.events = {{0.0, "plan", "RRT*"}, {0.01, "alarm", "wall </script>"}, {0.02, "replan", "inflated"}};
+  Scene scene;
+  scene.arena = {{-2, -2, 0}, {2, 2, 2}};
+  const ReportInput in = report_from_mission(r, scene, 0.01, "sim-drone");
+  EXPECT_EQ(in.path.size(), 2u);  // the last plan
+  ASSERT_EQ(in.viewer.t.size(), 3u);
+  EXPECT_DOUBLE_EQ(in.viewer.t[2], 0.02);
+  const nlohmann::json j = nlohmann::json::parse(viewer_json(in, in.viewer));
+  ASSERT_EQ(j.at("plans").size(), 2u);
+  EXPECT_EQ(j.at("plans")[0].size(), 3u);
+  ASSERT_EQ(j.at("events").size(), 3u);
+  EXPECT_EQ(j.at("events")[1].at("kind"), "alarm");
+  EXPECT_EQ(j.at("events")[1].at("detail"), "wall </script>");
+  EXPECT_EQ(array_of<float>(j.at("flight").at("p")).size(), 9u);
+  EXPECT_NE(render_report_html(in).find("sim-drone"), std::string::npos);
 }
 
 }  // namespace

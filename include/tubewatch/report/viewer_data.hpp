@@ -35,10 +35,22 @@ struct ViewerTubeSet {
   std::vector<ViewerTube> tubes;  ///< by start time
 };
 
+/// Something that happened at a time, for the timeline (a mission's plan,
+/// replan, alarm, model failure, ...).
+struct ViewerEvent {
+  double t = 0.0;      ///< s since the log's start
+  std::string kind;    ///< "plan", "replan", "alarm", "model-failure", ...
+  std::string detail;
+};
+
 /// The flight's measured times (s since the log's start), one per trajectory point.
 struct ViewerData {
   std::vector<double> t;
   std::vector<ViewerTubeSet> sets;
+  /// Every path planned, in order (a mission's plans and replans); the report's
+  /// path is drawn besides.
+  std::vector<std::vector<Vec3>> plans;
+  std::vector<ViewerEvent> events;
   std::size_t max_boxes_per_tube = 12;
 };
 
