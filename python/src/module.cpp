@@ -22,7 +22,9 @@
 #include "tubewatch/io/flight_log_csv.hpp"
 #include "tubewatch/models/model_file.hpp"
 #include "tubewatch/models/uncertain_model.hpp"
+#include "tubewatch/monitoring/closed_loop_stepper.hpp"
 #include "tubewatch/monitoring/monitor.hpp"
+#include "tubewatch/monitoring/online_monitor.hpp"
 #include "tubewatch/monitoring/online_replay.hpp"
 #include "tubewatch/planning/planner.hpp"
 #include "tubewatch/scene/default_scene.hpp"
@@ -428,6 +430,73 @@ PYBIND11_MODULE(_core, m) {
     return out;
   }, py::arg("log"), py::arg("scene"), py::arg("model"), py::arg("horizons") = std::vector<double>{1.0},
      py::arg("sensor_box_m") = 0.002, py::arg("closed_loop") = ClosedLoopSettings{}, py::arg("warm_up_s") = py::none());
+
+  // The online monitor, fed one measurement at a time (as the ROS node does).
+  // Keeps the route it was built with; each update is plain C++ behind one call.
+  py::class_<TrackerState>(m, "TrackerState", "The controller's target: a planned way point or an intermediate one")
+      .def(py::init<>())
+      .def_readwrite("planned_index", &TrackerState::planned_index)
+      .def_property("target", [](const TrackerState& t) { return vec(t.target); },
+                    [](TrackerState& t, py::handle p) { t.target = to_vec(p); })
+      .def_readwrite("on_planned", &TrackerState::on_planned)
+      .def_readwrite("finished", &TrackerState::finished);
+  py::class_<OnlineMonitor>(m, "OnlineMonitor",
+                            "The online monitor (monitoring/online_monitor.hpp): update() with each measurement, "
+                            "a verdict back")
+      .def(py::init([](const Scene& scene, const UncertainModel& model, const Array& path, const PiSettings& pi,
+                       double horizon_s, double control_period_s, double sensor_box_m, std::optional<double> inflation_m) {
+             ClosedLoopRoute route;
+             route.path = to_points(path, "path");
+             route.pi = pi;
+             OnlineMonitorSettings st;
+             st.horizon_s = horizon_s;
+             st.control_period_s = control_period_s;
+             st.sensor_box_m = sensor_box_m;
+             st.inflation_m = inflation_m;
+             return std::make_unique<OnlineMonitor>(scene, model, route, st);
+           }),
+           py::arg("scene"), py::arg("model"), py::arg("path"), py::arg("pi") = PiSettings{}, py::arg("horizon_s") = 1.0,
+           py::arg("control_period_s") = 1.0 / 95, py::arg("sensor_box_m") = 0.002, py::arg("inflation_m") = py::none())
+      .def("update",
+           [](OnlineMonitor& mon, double t, double x, double y, double z, double ux, double uy, double uz,
+              const TrackerState& tracker) {
+             OnlineMeasurement meas;
+             meas.t = t;
+             meas.position = {x, y, z};
+             meas.command = {ux, uy, uz};
+             meas.tracker = tracker;
+             const OnlineUpdate u = mon.update(meas);
+             const OnlineVerdict& v = u.verdict;
+             const bool collision = v.kind == OnlineVerdictKind::kCollisionPossible;
+             return py::make_tuple(to_string(u.status), to_string(v.kind),
+                                   collision ? py::object(py::str(mon.obstacle_name(v.obstacle))) : py::object(py::none()),
+                                   v.collision_t);
+           },
+           py::arg("t"), py::arg("x"), py::arg("y"), py::arg("z"), py::arg("ux"), py::arg("uy"), py::arg("uz"),
+           py::arg("tracker"),
+           "One measurement: (status, verdict, obstacle or None, first possible contact time)")
+      .def_property_readonly("outliers", &OnlineMonitor::outliers)
+      .def("verdict_box", [](const OnlineMonitor& mon) {
+        const PositionBox& b = mon.verdict().end;
+        return py::make_tuple(py::make_tuple(b[0].lb(), b[1].lb(), b[2].lb()), py::make_tuple(b[0].ub(), b[1].ub(), b[2].ub()));
+      }, "The last verdict's enclosure at the tube's end: (lo, hi)");
+  m.def("online_measurements", [](const FlightLog& log, const Array& path, const PiSettings& pi) {
+    ClosedLoopRoute route;
+    route.path = to_points(path, "path");
+    route.pi = pi;
+    const std::vector<OnlineMeasurement> in = online_inputs(log, route);
+    py::list out;
+    for (const OnlineMeasurement& mm : in) {
+      out.append(py::make_tuple(mm.t, mm.position.x, mm.position.y, mm.position.z, mm.command.x, mm.command.y,
+                                mm.command.z, mm.tracker));
+    }
+    return out;
+  }, py::arg("log"), py::arg("path"), py::arg("pi") = PiSettings{},
+     "A log's samples as OnlineMonitor.update arguments (the way point located on the route, as the replay does)");
+  m.def("route_of", [](const FlightLog& log) {
+    MonitorSettings st;
+    return points_array(closed_loop_route(log, st).path);
+  }, py::arg("log"), "The route of a logged flight: its first position, then its way points in flight order");
 
   // Identification of the drone model.
   py::class_<DroneIdentifySettings>(m, "DroneIdentifySettings")

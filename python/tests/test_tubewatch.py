@@ -165,3 +165,29 @@ def test_intervals_are_outward_rounded_values():
     assert (tw.Interval(0, 2) & tw.Interval(1, 3)) == tw.Interval(1, 2)
     assert (tw.Interval(0, 1) | tw.Interval(2, 3)) == tw.Interval(0, 3)
     assert tw.Interval(2, 1).is_empty()
+
+
+def test_the_online_monitor_fed_by_hand_agrees_with_the_replay():
+    log = tw.read_log(shared("data/tello-u2is/command.txt"))
+    scene = tw.load_scene(PAPER_SCENE)
+    model = tw.load_model(DRONE)
+    path = tw.route_of(log)
+    inputs = tw.online_measurements(log, path)
+    assert len(inputs) == len(log)
+    dt = (log.t[-1] - log.t[0]) / (len(log) - 1)
+    mon = tw.OnlineMonitor(scene, model, path, horizon_s=1.0, control_period_s=dt, sensor_box_m=0.005)
+    out = [mon.update(*m) for m in inputs]
+    assert all(status == "accepted" for status, *_ in out)
+    replay = tw.monitor_online(log, scene=scene, model=model, horizons=(1,), warm_up=0.0)[0]
+    # Alarms counted as the replay does (transitions into "collision possible"), warm-up included.
+    alarms = sum(1 for a, b in zip(out, out[1:]) if b[1] == "collision-possible" and a[1] != "collision-possible")
+    alarms += out[0][1] == "collision-possible"
+    assert alarms == replay["alarms"]
+    lo, hi = mon.verdict_box()
+    assert all(l <= h for l, h in zip(lo, hi))
+    # A bad sample is a status, not an exception.
+    t, *_rest, tracker = inputs[-1]
+    status, verdict, _, _ = mon.update(t + 0.01, float("nan"), 0, 0, 0, 0, 0, tracker)
+    assert status == "not-finite"
+    status, *_ = mon.update(t - 1.0, 0, 0, 0, 0, 0, 0, tracker)
+    assert status == "time-backwards"

@@ -23,14 +23,16 @@ if [[ -z "$browser" ]]; then
   exit 77
 fi
 rm -rf "$dir" && mkdir -p "$dir"
-"$bin" demo --out "$dir/demo" --iterations 1500 >/dev/null
+"$bin" demo --out "$dir/demo" >/dev/null  # the README's demo, seed 1
 report="$dir/demo/report.html"
-echo "demo report: $(stat -c %s "$report") bytes"
+size=$(stat -c %s "$report")
+echo "demo report: $size bytes"
+fail=0
+if (( size > 2000000 )); then echo "FAIL: the demo report is over 2 MB (issue 14's target)"; fail=1; fi
 # The flags of a headless run on a machine with no GPU and a closed network.
 flags=(--headless --no-sandbox --use-gl=angle --use-angle=swiftshader --enable-unsafe-swiftshader
        --disable-quic --no-first-run --disable-background-networking --disable-component-update --disable-sync
        --enable-logging=stderr --v=0 --user-data-dir="$dir/profile")
-fail=0
 check_root() {  # $1: the DOM dump; prints the viewer's root element
   local root
   root=$(grep -o '<div id="tw-viewer-root"[^>]*>' "$1" || true)
