@@ -19,6 +19,10 @@ if [[ "${1:-}" == "--sanitize" ]]; then
   opts=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
         -DTUBEWATCH_SANITIZE=ON -DTUBEWATCH_BUILD_BENCH=OFF)
 fi
+skip=long
+# Under the sanitizers, the browser test (label browser: a web page in Chromium) is
+# left out; the plain build runs it.
+if [[ "$dir" == build-asan ]]; then skip="long|browser"; fi
 cmake -S . -B "$dir" "${opts[@]}" >/dev/null
 cmake --build "$dir" -j2
-ctest --test-dir "$dir" -LE long --output-on-failure -j2
+ctest --test-dir "$dir" -LE "$skip" --output-on-failure -j2

@@ -66,7 +66,8 @@ if(TUBEWATCH_HAVE_VIEWER)
   add_test(NAME viewer_in_chromium
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/web/viewer_in_chromium.sh $<TARGET_FILE:tubewatch_cli>
                    ${CMAKE_CURRENT_BINARY_DIR}/viewer_in_chromium)
-  set_tests_properties(viewer_in_chromium PROPERTIES LABELS "report" SKIP_RETURN_CODE 77 TIMEOUT 300)
+  # Label browser: the sanitizer run leaves it out (it tests the page, not the C++).
+  set_tests_properties(viewer_in_chromium PROPERTIES LABELS "report;browser" SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
 
 # The Python package (python/, issue 16): pytest against the CLI on the same
