@@ -14,6 +14,9 @@ set(_three_version "")
 if(TUBEWATCH_VIEWER)
   find_program(TUBEWATCH_NPM npm)
   if(NOT TUBEWATCH_NPM)
+    if("$ENV{CI}" STREQUAL "true")
+      message(FATAL_ERROR "tubewatch: CI=true and no npm for the 3-D viewer (scripts/setup-debian.sh installs it)")
+    endif()
     message(STATUS "tubewatch: 3-D viewer off: npm not found (scripts/setup-debian.sh installs it); reports keep their SVG figures")
   else()
     file(SHA256 ${TUBEWATCH_WEB_DIR}/package-lock.json _lock_hash)
@@ -21,15 +24,25 @@ if(TUBEWATCH_VIEWER)
     if(NOT EXISTS ${_stamp} OR NOT EXISTS ${_three})
       file(MAKE_DIRECTORY ${_web_bin})
       file(COPY ${TUBEWATCH_WEB_DIR}/package.json ${TUBEWATCH_WEB_DIR}/package-lock.json DESTINATION ${_web_bin})
-      execute_process(COMMAND ${TUBEWATCH_NPM} ci --no-audit --no-fund --ignore-scripts --loglevel=error
+      # IPv4 first: Node.js 18 (Debian 12's) tries addresses in the resolver's order
+      # and fails where IPv6 is listed but not routed; 20 races both.
+      execute_process(COMMAND ${CMAKE_COMMAND} -E env NODE_OPTIONS=--dns-result-order=ipv4first
+                              ${TUBEWATCH_NPM} ci --no-audit --no-fund --ignore-scripts --loglevel=error
                       WORKING_DIRECTORY ${_web_bin} RESULT_VARIABLE _rc OUTPUT_VARIABLE _out ERROR_VARIABLE _err
                       TIMEOUT 600)
       if(_rc EQUAL 0 AND EXISTS ${_three})
         file(TOUCH ${_stamp})
       else()
+        file(WRITE ${_web_bin}/npm-ci.log "${_out}\n${_err}")
         string(REGEX REPLACE "\n.*" "" _first "${_err}")
-        message(STATUS "tubewatch: 3-D viewer off: npm ci in ${_web_bin} failed (${_rc}: ${_first}); reports keep their SVG figures")
+        message(STATUS "tubewatch: 3-D viewer off: npm ci in ${_web_bin} failed (${_rc}: ${_first}; all of it in "
+                       "${_web_bin}/npm-ci.log); reports keep their SVG figures")
       endif()
+    endif()
+    if(NOT (EXISTS ${_stamp} AND EXISTS ${_three}) AND "$ENV{CI}" STREQUAL "true")
+      # A CI machine must build what a user gets: say why here, not in a test later.
+      file(READ ${_web_bin}/npm-ci.log _log)
+      message(FATAL_ERROR "tubewatch: CI=true and the 3-D viewer could not be installed:\n${_log}")
     endif()
     if(EXISTS ${_stamp} AND EXISTS ${_three})
       set(TUBEWATCH_HAVE_VIEWER ON)

@@ -16,7 +16,8 @@
 # What the build and the tests need must come from the project's own scripts
 # (scripts/setup-debian.sh): nothing is installed in the root from here. The root
 # only gets what a Debian installer writes and debootstrap does not (the
-# bookworm-updates and bookworm-security sources, /etc/hosts if absent) and a
+# bookworm-updates and bookworm-security sources, /etc/hosts if absent), the
+# machine's local CA certificates (its network's, like resolv.conf) and a
 # policy-rc.d that keeps packages from starting services in the chroot.
 # Only committed work is tested (the clone is of HEAD); this tree's build/ and
 # build-asan/ are neither used nor touched.
@@ -248,6 +249,15 @@ deb http://deb.debian.org/debian-security bookworm-security main
 EOF
   if [[ ! -s "$root/etc/hosts" ]]; then
     printf '127.0.0.1\tlocalhost\n::1\t\tlocalhost ip6-localhost ip6-loopback\n' >"$root/etc/hosts"
+  fi
+  # The machine's own trust anchors (an administrator's or a TLS-inspecting egress
+  # proxy's CA in /usr/local/share/ca-certificates), as its resolv.conf: part of
+  # the network a newcomer's machine sits on, not of the project. ca-certificates
+  # (installed by setup-debian.sh with npm) adds them to the root's store; without
+  # them npm cannot reach the registry here (SELF_SIGNED_CERT_IN_CHAIN).
+  if compgen -G "/usr/local/share/ca-certificates/*.crt" >/dev/null; then
+    mkdir -p "$root/usr/local/share/ca-certificates"
+    cp /usr/local/share/ca-certificates/*.crt "$root/usr/local/share/ca-certificates/"
   fi
   # No package starts a service in the chroot (it would hold the mounts).
   printf '#!/bin/sh\n# ci-fresh-root: no services in this chroot\nexit 101\n' >"$root/usr/sbin/policy-rc.d"

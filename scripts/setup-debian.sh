@@ -20,9 +20,10 @@ packages=(
   # pulled in by libompl-dev (bench/CMakeLists.txt leaves OMPL out without them)
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   # The Python package (python/, setup.py; issue 16): pybind11, a venv for
-  # `pip install .`, NumPy, and pytest and matplotlib for its tests and example
+  # `pip install .`, NumPy, and pytest and matplotlib for its tests and example;
+  # dask.distributed for batches over many logs (tubewatch.batch)
   pybind11-dev python3-dev python3-venv python3-pip python3-setuptools python3-numpy python3-pytest
-  python3-matplotlib
+  python3-matplotlib python3-distributed
 )
 ros_packages=(                           # ROS 1 (ros_comm 1.15) as Debian 12 ships it
   libroscpp-dev librosbag-dev librosbag-storage-dev        # C++: roscpp, rosbag's C++ API
