@@ -15,4 +15,13 @@ double distance_to_box(Vec3 p, const AlignedBox& box) noexcept {
   return std::sqrt(s);
 }
 
+double box_gap(const AlignedBox& a, const AlignedBox& b) noexcept {
+  double s = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    const double g = std::max({0.0, a.min[i] - b.max[i], b.min[i] - a.max[i]});
+    s += g * g;
+  }
+  return std::sqrt(s);
+}
+
 }  // namespace tubewatch

@@ -26,10 +26,14 @@ AlignedBox to_aligned(const PositionBox& b) {
 // The colour rule of a tube box: kCollision when it meets an inflated obstacle,
 // else kLeavesArena when it is not inside the arena, else kFree.
 struct BoxColouring {
-  std::vector<PositionBox> obstacles;
+  std::vector<AlignedBox> inflated;  // the obstacles, inflated
+  std::vector<PositionBox> obstacles;  // the same as intervals
   PositionBox arena;
   BoxColouring(const Scene& scene, double inflation_m) : arena(to_position_box(scene.arena)) {
-    for (const Obstacle& o : scene.obstacles) obstacles.push_back(to_position_box(o.box.inflated(inflation_m)));
+    for (const Obstacle& o : scene.obstacles) {
+      inflated.push_back(o.box.inflated(inflation_m));
+      obstacles.push_back(to_position_box(inflated.back()));
+    }
   }
   BoxVerdict operator()(const PositionBox& b) const {
     for (const PositionBox& o : obstacles) {
@@ -65,8 +69,6 @@ std::vector<FigureBox> tube_figure_boxes(const HorizonResult& h, const Scene& sc
 }
 
 ViewerTubeSet viewer_tube_set(const HorizonResult& h, const Scene& scene, double inflation_m, double t0) {
-  std::vector<AlignedBox> obstacles;
-  for (const Obstacle& o : scene.obstacles) obstacles.push_back(o.box.inflated(inflation_m));
   const BoxColouring verdict(scene, inflation_m);
   ViewerTubeSet out;
   out.horizon_s = h.horizon_s;
@@ -84,11 +86,13 @@ ViewerTubeSet viewer_tube_set(const HorizonResult& h, const Scene& scene, double
     };
     if (t.steps.empty()) add(t.start_box, t.t_start);
     for (const PositionStep& s : t.steps) add(s.over_step, s.t1);
-    v.clearance_m = std::numeric_limits<double>::infinity();
-    for (const AlignedBox& b : v.boxes) {
-      for (const AlignedBox& o : obstacles) v.clearance_m = std::min(v.clearance_m, box_gap(b, o));
+    // A flagged tube's clearance is 0 (the monitor's verdict); else the least gap.
+    v.clearance_m = v.alarm ? 0.0 : std::numeric_limits<double>::infinity();
+    if (!v.alarm) {
+      for (const AlignedBox& b : v.boxes) {
+        for (const AlignedBox& o : verdict.inflated) v.clearance_m = std::min(v.clearance_m, box_gap(b, o));
+      }
     }
-    if (v.alarm) v.clearance_m = 0.0;
     out.tubes.push_back(std::move(v));
   }
   return out;

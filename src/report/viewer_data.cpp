@@ -98,15 +98,6 @@ float float_up(double x) noexcept {
   return f;
 }
 
-double box_gap(const AlignedBox& a, const AlignedBox& b) noexcept {
-  double s = 0.0;
-  for (int i = 0; i < 3; ++i) {
-    const double g = std::max({0.0, a.min[i] - b.max[i], b.min[i] - a.max[i]});
-    s += g * g;
-  }
-  return std::sqrt(s);
-}
-
 ViewerTube merged_tube(const ViewerTube& tube, std::size_t max_boxes) {
   const std::size_t n = tube.boxes.size();
   if (max_boxes == 0 || n <= max_boxes) return tube;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "tubewatch/geometry/aligned_box.hpp"
+#include "tubewatch/geometry/box_distance.hpp"  // box_gap, for the tubes' clearance
 #include "tubewatch/geometry/vec3.hpp"
 #include "tubewatch/report/figures.hpp"
 
@@ -59,10 +60,6 @@ struct ViewerData {
 /// over leaving the arena over free). max_boxes 0: no merge. Exact (hulls of
 /// doubles are exact).
 ViewerTube merged_tube(const ViewerTube& tube, std::size_t max_boxes);
-
-/// Least Euclidean distance between two boxes, 0 when they meet (rounded to
-/// nearest: a display quantity, not a guarantee; the verdicts are the monitor's).
-double box_gap(const AlignedBox& a, const AlignedBox& b) noexcept;
 
 /// Float32 outward: the largest float <= x (down) or the smallest float >= x (up).
 float float_down(double x) noexcept;
