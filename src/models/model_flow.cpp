@@ -51,6 +51,10 @@ void OpenLoopPropagator::hull_with(const OpenLoopPropagator& other) noexcept {
   elapsed_ |= other.elapsed_;
 }
 
+void OpenLoopPropagator::restrict_position(const PositionBox& box) noexcept {
+  for (std::size_t i = 0; i < 3; ++i) position_[i] &= box[i];
+}
+
 PositionBox OpenLoopPropagator::step(const Interval& dt, const std::array<double, 3>& u) {
   return step(dt, IntervalVector3{Interval(u[0]), Interval(u[1]), Interval(u[2])});
 }

@@ -662,13 +662,42 @@ void ClosedLoopStepper::switch_waypoints() {
     // reallocation, the constructor reserved room for a switch of every
     // branch, so br stays valid). A Branch is some 600 bytes (the lag model's
     // propagator), so each copy saved counts at this rate.
+    const double reach_sq = br.possibly_below;  // br's thresholds before sw may overwrite them
     Branch& sw = certainly ? br : branches_.emplace_back(br);
+    restrict_to_reach(sw, p, reach_sq);
     sw.tracker = sw.next;
     sw.possibly_below = sw.next_possibly_below;
     sw.certainly_below = sw.next_certainly_below;
     sw.has_next = false;
     sw.pi = PiState<Interval>{};
   }
+}
+
+// The switched branch's controller measured m with |m - p| (as it computes it)
+// below the margin: possibly_below = margin^2 (1 + slack) bounds the true
+// squared distance whatever the controller's rounding (thresholds()), so every
+// |m_i - p_i| <= sqrt(possibly_below), and the measurement is within the sensor
+// box, |m_i - w_i| <= r: the true position is in p_i +- (sqrt(possibly_below) + r)
+// per axis (ends rounded outward). Intersecting the branch's box with it keeps
+// every state that can switch, so the switched branch stays an enclosure; it
+// is where the feedback's contraction, lost by the box's wrapping between way
+// points, is recovered. Not empty: `possibly` means some w of the box and some
+// noise within r pass the test, and that w is in the box of this bound.
+void ClosedLoopStepper::restrict_to_reach(Branch& br, const Vec3& p, double reach_sq) const {
+  if (!(reach_sq >= 0.0) || !std::isfinite(reach_sq) || !finite_point(p) || !std::isfinite(sensor_r_)) return;
+  const double rad = add_up(rounding::sqrt_up(reach_sq), sensor_r_);
+  PositionBox reach{};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double c = p[static_cast<int>(i)];
+    reach[i] = Interval(sub_down(c, rad), add_up(c, rad));
+  }
+  PositionBox cut = br.position;
+  for (std::size_t i = 0; i < 3; ++i) {
+    cut[i] &= reach[i];
+    if (cut[i].is_empty()) return;  // cannot happen (see above); never narrow to nothing
+  }
+  br.position = cut;
+  if (!model_->is_affine()) br.prop.restrict_position(reach);
 }
 
 // In place: the first branch of each tracker state keeps its position in the
@@ -742,6 +771,11 @@ PositionBox ClosedLoopStepper::hull() const {
   PositionBox h = branches_.front().position;
   for (const Branch& b : branches_) h = box_hull(h, b.position);
   return h;
+}
+
+TrackerState ClosedLoopStepper::branch_tracker(std::size_t b) const {
+  if (zono_) return zono_->tracker(b);
+  return branches_.at(b).tracker;
 }
 
 bool ClosedLoopStepper::all_finished() const noexcept {

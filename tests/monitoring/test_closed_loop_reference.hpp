@@ -173,6 +173,20 @@ class Stepper {
       const bool possibly = d2.lb() < m2.ub() * (1.0 + slack);
       if (!possibly) continue;
       Branch switched = branches_[b];
+      // The switch test's box: the measurement within the margin of the target,
+      // the position within the sensor box of it (closed_loop_stepper.cpp).
+      const double rad = (sqrt(Interval(m2.ub() * (1.0 + slack))) + Interval(sensor_r_)).ub();
+      PositionBox reach{};
+      bool empty = false;
+      for (std::size_t i = 0; i < 3; ++i) {
+        const Interval c(branches_[b].tracker.target[static_cast<int>(i)]);
+        reach[i] = Interval((c - Interval(rad)).lb(), (c + Interval(rad)).ub());
+        empty = empty || (switched.position[i] & reach[i]).is_empty();
+      }
+      if (!empty) {
+        for (std::size_t i = 0; i < 3; ++i) switched.position[i] &= reach[i];
+        if (!model_->is_affine()) switched.prop.restrict_position(reach);
+      }
       switched.tracker = tubewatch::advance(route.path, route.pi, branches_[b].tracker);
       switched.pi = PiState<Interval>{};
       if (certainly) {

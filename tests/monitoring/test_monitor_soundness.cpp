@@ -13,6 +13,7 @@
 #include <random>
 
 #include "synthetic_flight.hpp"
+#include "tubewatch/monitoring/closed_loop_stepper.hpp"
 #include "tubewatch/monitoring/monitor.hpp"
 
 namespace tubewatch {
@@ -192,6 +193,45 @@ TEST(MonitorSoundnessLong, ClosedLoopTubesContainSampledTrajectories) {
       EXPECT_GE(n.tubes, 50000u) << c.name << " ki " << ki;
       EXPECT_EQ(n.escapes, 0u) << c.name << " ki " << ki;
     }
+  }
+}
+
+// A branch that switches way point is cut to the box the switch test leaves:
+// the measurement was within the margin of the old target, the position within
+// the sensor box of the measurement. The branch that did not switch keeps its
+// box. (The sampled flights above check that the cut keeps every trajectory.)
+TEST(MonitorSoundness, ASwitchedBranchIsCutToTheReachBox) {
+  for (const Case& c : cases()) {
+    ClosedLoopRoute route;
+    route.path = {{0.0, 0.0, 1.0}, {1.0, 0.0, 1.0}, {2.0, 0.0, 1.0}};
+    route.pi.kp = 1.8;
+    route.pi.saturation = 0.8;
+    route.pi.reach_margin = 0.2;
+    route.pi.final_margin = 0.2;
+    route.pi.intermediate_spacing = 0.0;
+    const double r = 0.005;
+    ClosedLoopStepper stepper(c.model, route, r, 8);
+    const PositionBox start{Interval(0.6, 1.4), Interval(-0.001, 0.001), Interval(0.999, 1.001)};
+    const TrackerState at_wp1 = initial_tracker_state(route.path, route.pi);
+    ASSERT_EQ(at_wp1.planned_index, 1u) << c.name;
+    stepper.reset(OpenLoopPropagator(c.model, start, {Interval(0.0), Interval(0.0), Interval(0.0)}),
+                  PiState<Interval>{}, at_wp1);
+    stepper.advance(Interval(0.01), true);
+    ASSERT_EQ(stepper.branches(), 2u) << c.name;
+    bool saw_switched = false;
+    for (std::size_t b = 0; b < stepper.branches(); ++b) {
+      const PositionBox w = stepper.branch_position(b);
+      if (stepper.branch_tracker(b).planned_index == 2) {
+        saw_switched = true;
+        // 0.2 m margin + 5 mm noise, plus what one 10 ms tick can move (< 0.03 m).
+        EXPECT_GT(w[0].lb(), 1.0 - 0.2 - r - 0.03) << c.name;
+        EXPECT_LT(w[0].ub(), 1.0 + 0.2 + r + 0.03) << c.name;
+      } else {
+        EXPECT_LT(w[0].lb(), 0.65) << c.name;
+        EXPECT_GT(w[0].ub(), 1.35) << c.name;
+      }
+    }
+    EXPECT_TRUE(saw_switched) << c.name;
   }
 }
 

@@ -89,6 +89,12 @@ class OpenLoopPropagator {
   /// Replace the state by the hull of this state and `other`'s (same model and
   /// start): an enclosure of both (used to merge closed-loop branches).
   void hull_with(const OpenLoopPropagator& other) noexcept;
+  /// Intersect the current position enclosure with `box`, a set known to contain
+  /// the true position (a closed-loop branch that switched way point: its
+  /// controller saw the measurement near the target). Exact (an intersection of
+  /// boxes). The affine model with constant parameters recomputes its position
+  /// from the start at every step, so there only position() is narrowed.
+  void restrict_position(const PositionBox& box) noexcept;
   /// Lag model: the velocity enclosure at the current time (affine: empty meaning).
   const IntervalVector3& velocity() const noexcept { return velocity_; }
 

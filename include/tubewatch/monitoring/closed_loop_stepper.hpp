@@ -152,6 +152,10 @@ class ClosedLoopStepper {
   /// The hull of every branch's position box (an enclosure of the position now).
   PositionBox hull() const;
   std::size_t branches() const noexcept { return zono_ ? zono_->branches() : branches_.size(); }
+  /// Branch b's position box and tracker state (b < branches(); the box stepper:
+  /// with the zonotope engine, the hull and the first branch's state).
+  PositionBox branch_position(std::size_t b) const { return zono_ ? zono_->hull() : branches_.at(b).position; }
+  TrackerState branch_tracker(std::size_t b) const;
   /// True when every branch has reached the goal (the flight is over in all of them).
   bool all_finished() const noexcept;
 
@@ -176,6 +180,9 @@ class ClosedLoopStepper {
   };
   void set_tracker(Branch& br, const TrackerState& tracker) const;
   void thresholds(const TrackerState& tracker, double* possibly_below, double* certainly_below) const;
+  /// A branch that switched away from target p (possibly_below of p: reach_sq):
+  /// its position intersected with the box the switch test leaves (.cpp).
+  void restrict_to_reach(Branch& br, const Vec3& p, double reach_sq) const;
   /// The general tick: the command box from the PI law on the noisy box, held.
   PositionBox tick(Branch& br, const Interval& dt) const;
   /// The monotone affine tick with ki = 0 (preconditions in the .cpp). Compiled

@@ -141,6 +141,7 @@ class ZonotopeClosedLoop {
   /// The hull of the branches' position boxes now.
   PositionBox hull() const;
   std::size_t branches() const noexcept { return branches_.size(); }
+  const TrackerState& tracker(std::size_t b) const { return branches_.at(b).tracker; }
   bool all_finished() const noexcept {
     for (const Branch& b : branches_) {
       if (!b.tracker.finished) return false;
