@@ -105,7 +105,8 @@ tw_module(identification DEPS monitoring simulation)
 tw_module(report      DEPS monitoring planning mission)
 include(cmake/Viewer.cmake)
 target_sources(tubewatch_report PRIVATE ${TUBEWATCH_VIEWER_SOURCE})
-tw_module(mission     DEPS monitoring planning simulation)
+tw_module(certification DEPS monitoring planning)
+tw_module(mission     DEPS monitoring planning simulation certification)
 tw_module(tello       DEPS core geometry LIBS Threads::Threads)
 tw_module(pipeline    DEPS report simulation identification)
 
@@ -114,7 +115,7 @@ target_link_libraries(tubewatch INTERFACE
   tubewatch_core tubewatch_arithmetic tubewatch_integration tubewatch_geometry
   tubewatch_scene tubewatch_planning tubewatch_control tubewatch_io
   tubewatch_simulation tubewatch_models tubewatch_monitoring tubewatch_identification tubewatch_report tubewatch_tello
-  tubewatch_mission tubewatch_pipeline)
+  tubewatch_certification tubewatch_mission tubewatch_pipeline)
 add_library(tubewatch::tubewatch ALIAS tubewatch)
 
 # ---------------------------------------------------------------------------

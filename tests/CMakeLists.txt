@@ -20,7 +20,7 @@ find_library(GMP_LIB gmp)
 
 # One test program per file: tests/<layer>/test_<name>.cpp -> test_<name>, so that
 # each suite builds on its own (`cmake --build build --target test_<name>`).
-set(layers core arithmetic integration geometry scene planning control simulation io models monitoring identification report tello mission pipeline cli)
+set(layers core arithmetic integration geometry scene planning control simulation io models monitoring identification certification report tello mission pipeline cli)
 foreach(layer IN LISTS layers)
   file(GLOB tsrcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/test_*.cpp)
   foreach(src IN LISTS tsrcs)

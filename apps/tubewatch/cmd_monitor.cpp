@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "tubewatch/certification/certificate_file.hpp"
 #include "tubewatch/report/score_table.hpp"
 #include "tubewatch/core/error.hpp"
 #include "tubewatch/io/flight_log_csv.hpp"
@@ -33,6 +34,7 @@ namespace tubewatch::cli {
 namespace {
 
 struct MonitorOptions {
+  std::string certificate;
   std::string log, scene, path, report, model = "paper", mode = "open-loop", horizons = "1,3,12,15";
   std::size_t stride = 0;
   double sensor_box = 0.002;
@@ -264,7 +266,38 @@ void run_online(const MonitorOptions& o) {
   std::cout << std::setprecision(4) << "runtime " << r.runtime_s << " s\n";
 }
 
+// `monitor --certificate FILE`: the independent re-check of a certified plan
+// (certification/certificate_file.hpp): the tube recomputed from the file's
+// start set, path and controller under --model and --scene.
+void run_certificate_check(const MonitorOptions& o) {
+  const CertificateInputs in = read_certificate(o.certificate);
+  const Scene scene = o.scene.empty() ? u2is_scene() : load_scene(o.scene);
+  const UncertainModel model = resolve_model(o.model);
+  const CertificateCheck c = recheck_certificate(in, scene, model);
+  if (o.json) {
+    nlohmann::json j;
+    j["certificate"] = o.certificate;
+    j["confirmed"] = c.confirmed;
+    if (!c.confirmed) j["reason"] = c.reason;
+    j["certified"] = c.recomputed.certified;
+    if (c.recomputed.certified) j["flight_time_s"] = c.recomputed.flight_time_s;
+    if (std::isfinite(c.recomputed.clearance_m)) j["clearance_m"] = c.recomputed.clearance_m;
+    j["periods"] = c.recomputed.steps.size();
+    j["time_s"] = c.recomputed.compute_s;
+    std::cout << j.dump(2) << '\n';
+  } else if (c.confirmed) {
+    std::cout << "certificate confirmed: " << c.recomputed.steps.size() << " periods, flight over by "
+              << c.recomputed.flight_time_s << " s, clearance " << c.recomputed.clearance_m << " m\n";
+  }
+  if (!c.confirmed) throw std::runtime_error("certificate not confirmed: " + c.reason);
+}
+
 void run_monitor(const MonitorOptions& o) {
+  if (!o.certificate.empty()) {
+    run_certificate_check(o);
+    return;
+  }
+  if (o.log.empty()) throw SettingError("monitor: --log is required (or --certificate)");
   if (o.online) {
     run_online(o);
     return;
@@ -357,7 +390,10 @@ const Registration register_monitor{{40, "monitor", "Monitor a flight log with g
                         [](CLI::App& sub) {
                           auto o = std::make_shared<MonitorOptions>();
                           sub.add_option("--log", o->log, "Flight log (tubewatch CSV or the authors' command.txt)")
-                              ->required()
+                              ->check(CLI::ExistingFile);
+                          sub.add_option("--certificate", o->certificate,
+                                         "Re-check a certificate of `plan --certify` under --model and --scene "
+                                         "(no log)")
                               ->check(CLI::ExistingFile);
                           sub.add_option("--scene", o->scene, "Scene YAML (default: the built-in U2IS arena)")
                               ->check(CLI::ExistingFile);

@@ -1,11 +1,15 @@
 // `tubewatch plan`: plan a path in a scene with RRT or RRT* and write it as CSV.
+#include <cmath>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
 
 #include "command.hpp"
+#include "tubewatch/certification/certificate_file.hpp"
+#include "tubewatch/certification/flight_certificate.hpp"
 #include "tubewatch/core/error.hpp"
+#include "tubewatch/models/model_file.hpp"
 #include "tubewatch/io/path_csv.hpp"
 #include "tubewatch/planning/path_postprocess.hpp"
 #include "tubewatch/planning/planner.hpp"
@@ -26,6 +30,13 @@ struct PlanOptions {
   std::string out;
   std::string tree;
   bool json = false;
+  // Certified planning (issue 15).
+  bool certify = false;
+  std::string model;
+  std::string certificate;
+  std::optional<double> sensor_box;
+  bool zonotope = false;
+  PiSettings pi;
 };
 
 void run_plan(const PlanOptions& o) {
@@ -48,8 +59,22 @@ void run_plan(const PlanOptions& o) {
   std::vector<Vec3> path = r.path;
   if (o.shortcut) path = shortcut_path(path, make_collision_checker(scene));
   if (o.max_segment > 0) path = subdivide_path(path, o.max_segment);
+  std::optional<FlightCertificate> cert;
+  CertificateSettings cs;
+  const PiSettings pi = o.pi;
+  std::string model_name;
+  if (o.certify) {
+    if (o.model.empty()) throw SettingError("plan --certify needs --model (a preset or a model YAML)");
+    const std::optional<UncertainModel> preset = model_preset(o.model);
+    const UncertainModel model = preset ? *preset : load_model(o.model);
+    model_name = model.name.empty() ? o.model : model.name;
+    cs.sensor_box_m = o.sensor_box;
+    cs.zonotope = o.zonotope;
+    cert = certify_flight(scene, model, pi, path, cs);
+  }
   write_path_csv(o.out, path);
   if (!o.tree.empty()) write_tree_csv(o.tree, r.tree_nodes, r.tree_parents);
+  if (cert && !o.certificate.empty()) write_certificate(o.certificate, *cert, pi, cs, model_name, scene.source);
   if (o.json) {
     nlohmann::json j;
     j["planner"] = planner->name();
@@ -64,6 +89,15 @@ void run_plan(const PlanOptions& o) {
     j["time_s"] = r.time_s;
     j["waypoints"] = path.size();
     j["out"] = o.out;
+    if (cert) {
+      j["certified"] = cert->certified;
+      if (!cert->certified) j["reason"] = cert->reason;
+      j["certify_time_s"] = cert->compute_s;
+      if (cert->certified) j["flight_time_s"] = cert->flight_time_s;
+      if (std::isfinite(cert->clearance_m)) j["clearance_m"] = cert->clearance_m;
+      j["max_branches"] = cert->max_branches_seen;
+      if (!o.certificate.empty()) j["certificate"] = o.certificate;
+    }
     std::cout << j.dump(2) << '\n';
   }
 }
@@ -98,6 +132,25 @@ const Registration register_plan{{20, "plan", "Plan a collision-free path with R
                           sub.add_option("--out", o->out, "Path CSV to write (x,y,z)")->required();
                           sub.add_option("--tree", o->tree, "Tree CSV to write (x0,y0,z0,x1,y1,z1 per edge)");
                           sub.add_flag("--json", o->json, "Print a JSON summary on stdout");
+                          sub.add_flag("--certify", o->certify,
+                                       "Certify the plan: the closed-loop tube of the whole flight under --model");
+                          sub.add_option("--model", o->model, "Model for --certify: a preset or a model YAML");
+                          sub.add_option("--certificate", o->certificate, "Certificate JSON to write (with --certify)");
+                          sub.add_option("--sensor-box", o->sensor_box,
+                                         "Measurement half-width (m) for --certify (default: the model's)")
+                              ->check(CLI::NonNegativeNumber);
+                          sub.add_option("--kp", o->pi.kp, "PI gain kp for --certify")->capture_default_str();
+                          sub.add_option("--saturation", o->pi.saturation, "Command saturation for --certify")
+                              ->capture_default_str();
+                          sub.add_option("--reach-margin", o->pi.reach_margin, "Way point reach margin (m)")
+                              ->capture_default_str();
+                          sub.add_option("--final-margin", o->pi.final_margin, "Goal reach margin (m)")
+                              ->capture_default_str();
+                          sub.add_option("--spacing", o->pi.intermediate_spacing,
+                                         "Intermediate target spacing (m, 0: none) for --certify")
+                              ->capture_default_str();
+                          sub.add_flag("--zonotope", o->zonotope,
+                                       "Certify with the zonotope closed-loop set (drone model, ki = 0)");
                           sub.callback([o] { run_plan(*o); });
                         }}};
 

@@ -778,6 +778,14 @@ TrackerState ClosedLoopStepper::branch_tracker(std::size_t b) const {
   return branches_.at(b).tracker;
 }
 
+std::size_t ClosedLoopStepper::drop_finished_branches() {
+  if (zono_) return zono_->drop_finished_branches();
+  if (all_finished()) return 0;
+  const std::size_t before = branches_.size();
+  std::erase_if(branches_, [](const Branch& b) { return b.tracker.finished; });
+  return before - branches_.size();
+}
+
 bool ClosedLoopStepper::all_finished() const noexcept {
   if (zono_) return zono_->all_finished();
   return std::all_of(branches_.begin(), branches_.end(), [](const Branch& b) { return b.tracker.finished; });

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "tubewatch/io/path_csv.hpp"
+#include "tubewatch/models/model_file.hpp"
 #include "tubewatch/planning/path_postprocess.hpp"
 #include "tubewatch/scene/default_scene.hpp"
 #include "tubewatch/scene/scene_checker.hpp"
@@ -116,6 +117,63 @@ TEST(CliPlan, ErrorsExitNonZeroWithAMessage) {
   EXPECT_NE(run_cli("plan --scene /nonexistent.yaml " + out).status, 0);
   EXPECT_NE(run_cli("plan --iterations abc " + out).status, 0);
   EXPECT_NE(run_cli("plan --out /nonexistent-dir/p.csv").status, 0);
+}
+
+}  // namespace
+}  // namespace tubewatch
+
+namespace tubewatch {
+namespace {
+
+// `plan --certify` (issue 15): the summary's fields, the certificate file, and
+// `monitor --certificate` re-checking it under the model it was made with (confirmed)
+// and under another one (refused, non-zero exit).
+TEST(CliPlan, CertifiesAndTheMonitorReChecksTheCertificate) {
+  const fs::path d = temp_dir();
+  const fs::path scene = d / "hall.yaml", model = d / "midpoints.yaml", out = d / "certified.csv",
+                 cert = d / "certificate.json";
+  std::ofstream(scene) << "arena: {min: [-5, -5, 0], max: [5, 5, 3]}\n"
+                          "obstacles: [{name: pillar, min: [1.5, 1.0, 0], max: [2.0, 1.5, 3]}]\n"
+                          "inflation: 0.12168\nstart: [0, 0, 1]\ngoal: [1.2, 0, 1]\n";
+  // The model identified on command.txt with its airframe at the midpoints.
+  UncertainModel m = load_model(fs::path(TUBEWATCH_SOURCE_DIR) / "examples/models/tello-u2is-drone.yaml");
+  LagVelocityModel& l = std::get<LagVelocityModel>(m.dynamics);
+  for (std::size_t i = 0; i < 3; ++i) {
+    l.k[i] = Interval(l.k[i].mid());
+    l.tau[i] = Interval(l.tau[i].mid());
+  }
+  l.latency = Interval(l.latency.mid());
+  l.heading = Interval(l.heading.mid());
+  save_model(m, model);
+  const std::string plan = "plan --scene '" + scene.string() + "' --seed 1 --shortcut --spacing 0 --out '" +
+                           out.string() + "' --json --certify --zonotope --model '" + model.string() + "'";
+  CliRun r = run_cli(plan + " --certificate '" + cert.string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const char* key : {"certified", "time_s", "cost_m", "clearance_m", "flight_time_s", "certify_time_s"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_TRUE(j["certified"].get<bool>());
+  EXPECT_GT(j["clearance_m"].get<double>(), 0.2);
+  ASSERT_TRUE(fs::exists(cert));
+  const std::string check = "monitor --certificate '" + cert.string() + "' --scene '" + scene.string() + "'";
+  r = run_cli(check + " --model '" + model.string() + "'");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("certificate confirmed"), std::string::npos) << r.out;
+  r = run_cli(check + " --model sim-drone --json");
+  EXPECT_NE(r.status, 0);
+  EXPECT_FALSE(nlohmann::json::parse(r.out)["confirmed"].get<bool>());
+  EXPECT_NE(r.err.find("not confirmed"), std::string::npos) << r.err;
+
+  // The identified intervals themselves: no certificate, with the reason.
+  r = run_cli("plan --scene '" + scene.string() + "' --seed 1 --shortcut --spacing 0 --out '" + out.string() +
+              "' --json --certify --zonotope --model '" + TUBEWATCH_SOURCE_DIR + "/examples/models/tello-u2is-drone.yaml'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j["certified"].get<bool>());
+  EXPECT_NE(j["reason"].get<std::string>().find("tube"), std::string::npos);
+  // --certify without a model is an error.
+  EXPECT_NE(run_cli("plan --certify --out '" + out.string() + "'").status, 0);
 }
 
 }  // namespace

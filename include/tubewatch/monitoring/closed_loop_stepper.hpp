@@ -158,6 +158,12 @@ class ClosedLoopStepper {
   TrackerState branch_tracker(std::size_t b) const;
   /// True when every branch has reached the goal (the flight is over in all of them).
   bool all_finished() const noexcept;
+  /// Removes the branches that have reached the goal, unless every branch has
+  /// (then none is removed): for a certificate of the flight up to the goal
+  /// (certification/flight_certificate.hpp), whose claim ends for a trajectory
+  /// when it reaches the goal; what the drone does after (landing: any command
+  /// within the saturation) is not part of it. Returns how many were removed.
+  std::size_t drop_finished_branches();
 
  private:
   struct Branch {

@@ -142,6 +142,13 @@ class ZonotopeClosedLoop {
   PositionBox hull() const;
   std::size_t branches() const noexcept { return branches_.size(); }
   const TrackerState& tracker(std::size_t b) const { return branches_.at(b).tracker; }
+  /// ClosedLoopStepper::drop_finished_branches().
+  std::size_t drop_finished_branches() {
+    if (all_finished()) return 0;
+    const std::size_t before = branches_.size();
+    std::erase_if(branches_, [](const Branch& b) { return b.tracker.finished; });
+    return before - branches_.size();
+  }
   bool all_finished() const noexcept {
     for (const Branch& b : branches_) {
       if (!b.tracker.finished) return false;

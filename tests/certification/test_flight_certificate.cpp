@@ -1,0 +1,266 @@
+// Certified flights (certification/flight_certificate.hpp, certificate_file.hpp):
+// a certificate is issued where the closed-loop tube proves the flight, refused
+// with the obstacle where it does not, and holds against sampled flights of the
+// model (the oracle, which catches a wrong model); the certificate file reads
+// back, its independent re-check confirms it, and a tampered or malformed file
+// is refused.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "support/shared_data.hpp"
+#include "tubewatch/certification/certificate_file.hpp"
+#include "tubewatch/certification/flight_certificate.hpp"
+#include "tubewatch/control/pi_controller.hpp"
+#include "tubewatch/control/waypoint_tracker.hpp"
+#include "tubewatch/core/error.hpp"
+#include "tubewatch/models/model_file.hpp"
+
+namespace tubewatch {
+namespace {
+
+// A hall 10 x 10 x 3 m with one pillar beside a 1.2 m straight flight.
+Scene hall(bool pillar_on_the_way = false) {
+  Scene s;
+  s.arena = {{-5, -5, 0}, {5, 5, 3}};
+  s.obstacles.push_back({"pillar", {{1.5, 1.0, 0.0}, {2.0, 1.5, 3.0}}, std::nullopt});
+  if (pillar_on_the_way) s.obstacles.push_back({"post", {{0.5, -0.1, 0.0}, {0.7, 0.1, 3.0}}, std::nullopt});
+  s.start = {0, 0, 1};
+  s.goal = {1.2, 0, 1};
+  return s;
+}
+
+// The drone model identified on command.txt (examples/models/tello-u2is-drone.yaml)
+// with its airframe at the intervals' midpoints and a latency of 0.28125 s
+// (exact in binary, 36 control periods of 1/128 s, so the sampled flights below
+// have exactly the model's delay); its disturbance and sensor box as identified.
+UncertainModel airframe_at_midpoints() {
+  UncertainModel m = load_model(std::string(TUBEWATCH_SOURCE_DIR) + "/examples/models/tello-u2is-drone.yaml");
+  LagVelocityModel& l = std::get<LagVelocityModel>(m.dynamics);
+  for (std::size_t i = 0; i < 3; ++i) {
+    l.k[i] = Interval(l.k[i].mid());
+    l.tau[i] = Interval(l.tau[i].mid());
+  }
+  l.latency = Interval(0.28125);
+  l.heading = Interval(l.heading.mid());
+  return m;
+}
+
+PiSettings controller() {
+  PiSettings pi;
+  pi.rate_hz = 128.0;  // a binary period: the sampled flights tick exactly when the tube does
+  pi.intermediate_spacing = 0.0;
+  return pi;
+}
+
+CertificateSettings zonotope_settings() {
+  CertificateSettings s;
+  s.zonotope = true;
+  return s;
+}
+
+const std::vector<Vec3> kPath{{0, 0, 1}, {1.2, 0, 1}};
+
+TEST(FlightCertificate, ProvesAShortFlightBesideAPillar) {
+  const UncertainModel m = airframe_at_midpoints();
+  const FlightCertificate c = certify_flight(hall(), m, controller(), kPath, zonotope_settings());
+  EXPECT_TRUE(c.certified) << c.reason;
+  EXPECT_GT(c.flight_time_s, 1.0);
+  EXPECT_LT(c.flight_time_s, 20.0);
+  EXPECT_GT(c.clearance_m, 0.2);
+  ASSERT_FALSE(c.steps.empty());
+  // The last box is at the goal (the final margin plus the sensor box and a tick).
+  const PositionBox& last = c.steps.back().over;
+  EXPECT_TRUE(last[0].contains(1.2));
+  EXPECT_LT(last[0].ub() - last[0].lb(), 0.5);
+}
+
+TEST(FlightCertificate, RefusesAFlightThroughAnObstacleAndNamesIt) {
+  const UncertainModel m = airframe_at_midpoints();
+  const FlightCertificate c = certify_flight(hall(true), m, controller(), kPath, zonotope_settings());
+  EXPECT_FALSE(c.certified);
+  ASSERT_TRUE(c.failed_obstacle.has_value());
+  EXPECT_EQ(*c.failed_obstacle, 1u);
+  EXPECT_NE(c.reason.find("'post'"), std::string::npos) << c.reason;
+  EXPECT_TRUE(std::isinf(c.flight_time_s));
+}
+
+TEST(FlightCertificate, RefusesWhenTheModelIsTooLooseForTheHall) {
+  // The identified intervals (not the midpoints): the tube outgrows the gap to
+  // the pillar, and the answer is "no certificate", with the reason.
+  const UncertainModel m = load_model(std::string(TUBEWATCH_SOURCE_DIR) + "/examples/models/tello-u2is-drone.yaml");
+  const FlightCertificate c = certify_flight(hall(), m, controller(), kPath, zonotope_settings());
+  EXPECT_FALSE(c.certified);
+  EXPECT_FALSE(c.reason.empty());
+}
+
+TEST(FlightCertificate, RejectsInvalidSettings) {
+  const UncertainModel m = airframe_at_midpoints();
+  EXPECT_THROW(certify_flight(hall(), m, controller(), {{0, 0, 1}}), SettingError);
+  EXPECT_THROW(certify_flight(hall(), m, controller(), {{0, 0, 1}, {NAN, 0, 1}}), SettingError);
+  CertificateSettings s;
+  s.max_flight_s = -1;
+  EXPECT_THROW(certify_flight(hall(), m, controller(), kPath, s), SettingError);
+}
+
+// A flight of the model: the airframe's point parameters, the exact latency and
+// heading, a disturbance drawn in beta_v every sub-step, measurements within the
+// sensor box, the start in the start set, the controller and tracker of the
+// certificate. k_scale != 1 flies a drone the model does not describe.
+struct SampledFlight {
+  std::vector<std::array<long double, 3>> at_tick;  // truth at t_k, k >= 1
+  std::vector<std::array<long double, 3>> mid_tick; // truth in the middle of [t_k, t_k+1]
+};
+
+SampledFlight sample_flight(const UncertainModel& m, const PiSettings& pi, const FlightCertificate& c,
+                            std::mt19937_64& rng, double k_scale = 1.0) {
+  const LagVelocityModel& l = m.lag();
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  auto in = [&](const Interval& x) { return x.lb() + (x.ub() - x.lb()) * u01(rng); };
+  const long double dt = 1.0L / 128.0L;
+  constexpr int kSub = 16;
+  const long double h = dt / kSub;
+  const int latency_sub = static_cast<int>(std::lround(l.latency.lb() / static_cast<double>(h)));
+  const long double cs = std::cos(static_cast<long double>(l.heading.lb()));
+  const long double sn = std::sin(static_cast<long double>(l.heading.lb()));
+  std::array<long double, 3> w{}, v{};
+  for (std::size_t i = 0; i < 3; ++i) {
+    w[i] = in(c.start_box[i]);
+    v[i] = in(c.start_velocity[i]);
+  }
+  WaypointTracker tracker(c.path, pi);
+  PiState<double> state;
+  std::vector<Vec3> sent;  // the command sent at tick k
+  SampledFlight f;
+  const std::size_t ticks = c.steps.size();
+  for (std::size_t k = 0; k < ticks; ++k) {
+    Vec3 measured;
+    for (int i = 0; i < 3; ++i) measured[i] = static_cast<double>(w[static_cast<std::size_t>(i)]) + in(Interval(-c.sensor_box_m, c.sensor_box_m));
+    if (k > 0 && tracker.update(measured)) state = PiState<double>{};
+    if (tracker.finished()) break;  // the certified flight is over for this one
+    const PiStep<double> step = pi_step(pi, state, measured, tracker.state().target);
+    state = step.state;
+    sent.push_back({step.command[0], step.command[1], step.command[2]});
+    for (int s = 0; s < kSub; ++s) {
+      if (s == kSub / 2) f.mid_tick.push_back(w);
+      const long long j = static_cast<long long>(k) * kSub + s - latency_sub;  // the sub-step the command was sent in
+      Vec3 u{0, 0, 0};
+      if (j >= 0) u = sent[static_cast<std::size_t>(j / kSub)];
+      const std::array<long double, 3> a{cs * u.x - sn * u.y, sn * u.x + cs * u.y, static_cast<long double>(u.z)};
+      for (std::size_t i = 0; i < 3; ++i) {
+        const long double kk = k_scale * l.k[i].lb(), tau = l.tau[i].lb(), d = in(l.beta_v[i]);
+        // Exact solution over the sub-step for constant a and d.
+        const long double target = kk * a[i] + tau * d;
+        const long double e = std::exp(-h / tau);
+        const long double v1 = target + (v[i] - target) * e;
+        w[i] += target * h + (v[i] - target) * tau * (1 - e);
+        v[i] = v1;
+      }
+    }
+    f.at_tick.push_back(w);
+  }
+  return f;
+}
+
+std::size_t escapes(const FlightCertificate& c, const SampledFlight& f) {
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < f.at_tick.size(); ++k) {
+    for (std::size_t i = 0; i < 3; ++i) {
+      const Interval& b = c.steps[k].over[i];
+      const double tol = 1e-9;
+      if (!b.inflate(tol).contains(static_cast<double>(f.at_tick[k][i]))) ++n;
+      if (!b.inflate(tol).contains(static_cast<double>(f.mid_tick[k][i]))) ++n;
+    }
+  }
+  return n;
+}
+
+TEST(FlightCertificate, SampledFlightsOfTheModelStayInTheCertifiedTube) {
+  const UncertainModel m = airframe_at_midpoints();
+  const PiSettings pi = controller();
+  const FlightCertificate c = certify_flight(hall(), m, pi, kPath, zonotope_settings());
+  ASSERT_TRUE(c.certified) << c.reason;
+  std::mt19937_64 rng(15);
+  std::size_t reached = 0;
+  for (int n = 0; n < 60; ++n) {
+    const SampledFlight f = sample_flight(m, pi, c, rng);
+    EXPECT_EQ(escapes(c, f), 0u) << "flight " << n;
+    if (f.at_tick.size() < c.steps.size()) ++reached;
+  }
+  EXPECT_EQ(reached, 60u);  // every sampled flight reached the goal within the certified time
+}
+
+TEST(FlightCertificate, TheOracleCatchesAWrongModel) {
+  const UncertainModel m = airframe_at_midpoints();
+  const PiSettings pi = controller();
+  const FlightCertificate c = certify_flight(hall(), m, pi, kPath, zonotope_settings());
+  ASSERT_TRUE(c.certified) << c.reason;
+  std::mt19937_64 rng(16);
+  std::size_t total = 0;
+  for (int n = 0; n < 10; ++n) total += escapes(c, sample_flight(m, pi, c, rng, 1.4));
+  EXPECT_GT(total, 0u);
+}
+
+std::filesystem::path temp_file(const std::string& name) {
+  return std::filesystem::temp_directory_path() / ("tubewatch-test-" + name);
+}
+
+TEST(CertificateFile, RoundTripsAndTheRecheckConfirmsIt) {
+  const UncertainModel m = airframe_at_midpoints();
+  const PiSettings pi = controller();
+  const CertificateSettings s = zonotope_settings();
+  const FlightCertificate c = certify_flight(hall(), m, pi, kPath, s);
+  ASSERT_TRUE(c.certified) << c.reason;
+  const auto file = temp_file("certificate.json");
+  write_certificate(file, c, pi, s, m.name, "test:hall");
+  const CertificateInputs in = read_certificate(file);
+  EXPECT_TRUE(in.certified);
+  EXPECT_EQ(in.path.size(), 2u);
+  EXPECT_EQ(in.steps.size(), c.steps.size());
+  EXPECT_TRUE(in.settings.zonotope);
+  EXPECT_EQ(in.pi.rate_hz, 128.0);
+  const CertificateCheck ok = recheck_certificate(in, hall(), m);
+  EXPECT_TRUE(ok.confirmed) << ok.reason;
+
+  // Another model (the identified intervals) does not confirm it.
+  const UncertainModel loose = load_model(std::string(TUBEWATCH_SOURCE_DIR) + "/examples/models/tello-u2is-drone.yaml");
+  EXPECT_FALSE(recheck_certificate(in, hall(), loose).confirmed);
+  // Nor does a scene with an obstacle on the way.
+  EXPECT_FALSE(recheck_certificate(in, hall(true), m).confirmed);
+  // A file whose tube was narrowed by hand is refused.
+  CertificateInputs tampered = in;
+  tampered.steps[tampered.steps.size() / 2].over[1] = Interval(tampered.steps[tampered.steps.size() / 2].over[1].mid());
+  const CertificateCheck bad = recheck_certificate(tampered, hall(), m);
+  EXPECT_FALSE(bad.confirmed);
+  EXPECT_NE(bad.reason.find("not inside"), std::string::npos) << bad.reason;
+  std::filesystem::remove(file);
+}
+
+TEST(CertificateFile, MalformedFilesAreClearErrors) {
+  const auto file = temp_file("bad-certificate.json");
+  auto expect_error = [&](const std::string& content, const std::string& field) {
+    {
+      std::ofstream o(file);
+      o << content;
+    }
+    try {
+      read_certificate(file);
+      ADD_FAILURE() << "accepted: " << content;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  expect_error("{not json", "not JSON");
+  expect_error("[]", "not a JSON object");
+  expect_error(R"({"format": "other"})", "format");
+  expect_error(R"({"format": "tubewatch-certificate-1", "certified": true})", "path");
+  expect_error(R"({"format": "tubewatch-certificate-1", "certified": true, "path": [[0,0,1],[1,0,"x"]]})", "path[1]");
+  std::filesystem::remove(file);
+}
+
+}  // namespace
+}  // namespace tubewatch
