@@ -79,7 +79,9 @@ FlightCertificate certify_flight(const Scene& scene, const UncertainModel& model
   const ObstacleSets obstacles(scene, scene.inflation);
 
   ClosedLoopRoute route{path, pi};
-  ClosedLoopStepper stepper(model, route, r, settings.max_branches, settings.zonotope);
+  // The zonotope's acting command keeps its correlation unless the hull is twice
+  // as narrow (zonotope_closed_loop.cpp): measured in docs/certification.md.
+  ClosedLoopStepper stepper(model, route, r, settings.max_branches, settings.zonotope, 2.0);
   const TrackerState first = initial_tracker_state(path, pi);
   // The commands sent before the start: the hovering drone's zero command, in
   // force from t = -latency (the earliest the delay line can still use).

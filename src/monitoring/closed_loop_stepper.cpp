@@ -216,7 +216,8 @@ ClosedLoopStepper& ClosedLoopStepper::operator=(const ClosedLoopStepper& o) {
 ClosedLoopStepper::~ClosedLoopStepper() = default;
 
 ClosedLoopStepper::ClosedLoopStepper(const UncertainModel& model, const ClosedLoopRoute& route,
-                                     double sensor_box_m, std::size_t max_branches, bool zonotope)
+                                     double sensor_box_m, std::size_t max_branches, bool zonotope,
+                                     double zonotope_hull_factor)
     : model_(&model), route_(&route), sensor_r_(sensor_box_m), max_branches_(max_branches) {
   branches_.reserve(2 * max_branches + 2);
   rounding_ = tick_rounding_in_use();
@@ -239,7 +240,7 @@ ClosedLoopStepper::ClosedLoopStepper(const UncertainModel& model, const ClosedLo
   }
   delayed_ = model.is_lag() && model.lag().delayed();
   if (zonotope && ZonotopeClosedLoop::applies(model, route) && std::isfinite(sensor_box_m) && sensor_box_m >= 0.0) {
-    zono_ = std::make_unique<ZonotopeClosedLoop>(model, route, sensor_box_m, max_branches);
+    zono_ = std::make_unique<ZonotopeClosedLoop>(model, route, sensor_box_m, max_branches, 600, zonotope_hull_factor);
   }
 }
 

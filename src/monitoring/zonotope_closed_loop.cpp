@@ -49,9 +49,10 @@ bool ZonotopeClosedLoop::applies(const UncertainModel& model, const ClosedLoopRo
 }
 
 ZonotopeClosedLoop::ZonotopeClosedLoop(const UncertainModel& model, const ClosedLoopRoute& route, double sensor_box_m,
-                                       std::size_t max_branches, std::size_t max_generators)
+                                       std::size_t max_branches, std::size_t max_generators, double hull_factor)
     : model_(&model), route_(&route), r_(sensor_box_m), max_branches_(max_branches),
-      max_generators_(std::max<std::size_t>(max_generators, 64)) {
+      max_generators_(std::max<std::size_t>(max_generators, 64)),
+      hull_factor_(hull_factor >= 1.0 && std::isfinite(hull_factor) ? hull_factor : 1.0) {
   const LagVelocityModel& l = model.lag();
   for (std::size_t i = 0; i < 3; ++i) {
     k0_[i] = 0.5 * (l.k[i].lb() + l.k[i].ub());
@@ -559,12 +560,54 @@ PositionBox ZonotopeClosedLoop::tick(Branch& b, const Interval& dt, const std::v
     for (std::size_t g = 0; g < G; ++g) r += std::fabs(z.gu[(g * kRing + slot) * 3 + i]);
     return around(z.u[slot][i], up(r, G));
   };
+  // A command's private terms: generators that are zero in w and v and, on axis i,
+  // non-zero in one window command only (its measurement noise, its saturation
+  // residual, a reduction's box of one command). With a window of several
+  // commands the acting command is a mean sum_m w_m u_m (w_m >= 0, unit mass), so
+  // its private part sum_m w_m p_m lies in [-max_m rho_m, max_m rho_m], rho_m the
+  // sum of |coefficients| of command m's private terms: one bounded term, instead
+  // of counting each command's private terms in every difference u_m - u_{m-1}
+  // (twice each, whatever the state), which grew with the window and made the
+  // decomposition lose to the uncorrelated hull below. Sound: the private part is
+  // replaced by a bound of it; the rest keeps its symbols.
+  std::array<std::vector<char>, 3> priv;
+  std::array<double, 3> private_bound{};
+  if (window.size() > 1) {
+    std::vector<char> in_state(G, 0);
+    for (std::size_t g = 0; g < G; ++g) {
+      for (std::size_t j = 0; j < 3; ++j) in_state[g] |= (z.gw[j][g] != 0.0 || z.gv[j][g] != 0.0);
+    }
+    for (std::size_t i = 0; i < 3; ++i) {
+      priv[i].assign(G, 0);
+      std::vector<double> rho(window.size(), 0.0);
+      for (std::size_t g = 0; g < G; ++g) {
+        if (in_state[g] || g < kParams) continue;
+        std::size_t owner = window.size(), count = 0;
+        for (std::size_t m = 0; m < window.size(); ++m) {
+          if (z.gu[(g * kRing + window[m]) * 3 + i] != 0.0) {
+            owner = m;
+            ++count;
+          }
+        }
+        if (count != 1) continue;
+        priv[i][g] = 1;
+        rho[owner] += std::fabs(z.gu[(g * kRing + window[owner]) * 3 + i]);
+      }
+      double mx = 0.0;
+      for (double x : rho) mx = std::max(mx, x);
+      private_bound[i] = up(mx, G);
+    }
+  }
+  auto is_private = [&](std::size_t i, std::size_t g) { return !priv[i].empty() && priv[i][g] != 0; };
   for (std::size_t i = 0; i < 3; ++i) {
     A[i] = first != kRing ? entry_range(first, i) : Interval(0.0);
     if (first != kRing) {
       acv[i] = acw[i] = z.u[first][i];
-      for (std::size_t g = 0; g < G; ++g) agv[i][g] = agw[i][g] = z.gu[(g * kRing + first) * 3 + i];
+      for (std::size_t g = 0; g < G; ++g) {
+        agv[i][g] = agw[i][g] = is_private(i, g) ? 0.0 : z.gu[(g * kRing + first) * 3 + i];
+      }
     }
+    dv[i] = dw[i] = private_bound[i];
   }
   for (std::size_t m = 1; m < window.size(); ++m) {
     const std::size_t sm = window[m], sp = window[m - 1];
@@ -591,7 +634,8 @@ PositionBox ZonotopeClosedLoop::tick(Branch& b, const Interval& dt, const std::v
       const double rwl = std::max(Lw.ub() - mw, mw - Lw.lb()) * (1.0 + kErr);
       double dmag = 0.0, errv = 0.0, errw = 0.0;
       for (std::size_t g = 0; g < G; ++g) {
-        const double dgi = z.gu[(g * kRing + sm) * 3 + i] - z.gu[(g * kRing + sp) * 3 + i];
+        const double dgi =
+            is_private(i, g) ? 0.0 : z.gu[(g * kRing + sm) * 3 + i] - z.gu[(g * kRing + sp) * 3 + i];
         agv[i][g] += mv * dgi;
         agw[i][g] += mw * dgi;
         dmag += std::fabs(dgi);
@@ -623,14 +667,17 @@ PositionBox ZonotopeClosedLoop::tick(Branch& b, const Interval& dt, const std::v
   // hull is narrower than the decomposition's whole range (after the goal, where
   // each command carries a fresh +-s term, or when the window's commands differ by
   // more than the set's width), the kernel's command is taken as mid(A) +- rad(A),
-  // uncorrelated but tighter.
+  // uncorrelated but tighter. Either is an enclosure; hull_factor_ (>= 1) asks
+  // for the hull to be that many times narrower before the correlation is given
+  // up, since the correlation is what lets the next ticks contract (the monitor:
+  // 1; a certificate: 2, docs/certification.md).
   for (std::size_t i = 0; i < 3; ++i) {
     double ac = 0.0, ar = 0.0;
     centre_radius(A[i], &ac, &ar);
     auto use_hull_if_tighter = [&](std::vector<double>& ag, double* centre, double* bounded) {
       double sg = 0.0;
       for (std::size_t g = 0; g < G; ++g) sg += std::fabs(ag[g]);
-      if (!((Interval(up(sg, G)) + Interval(*bounded)).ub() > ar)) return;
+      if (!((Interval(up(sg, G)) + Interval(*bounded)).ub() > hull_factor_ * ar)) return;
       std::fill(ag.begin(), ag.end(), 0.0);
       *centre = ac;
       *bounded = ar;

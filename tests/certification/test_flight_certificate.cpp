@@ -123,7 +123,11 @@ SampledFlight sample_flight(const UncertainModel& m, const PiSettings& pi, const
   const long double dt = 1.0L / 128.0L;
   constexpr int kSub = 16;
   const long double h = dt / kSub;
-  const int latency_sub = static_cast<int>(std::lround(l.latency.lb() / static_cast<double>(h)));
+  // A latency inside the model's interval, a whole number of sub-steps (the
+  // bounds are binary fractions in these tests, so the ends are reachable).
+  const int lat_lo = static_cast<int>(std::ceil(l.latency.lb() / static_cast<double>(h)));
+  const int lat_hi = static_cast<int>(std::floor(l.latency.ub() / static_cast<double>(h)));
+  const int latency_sub = std::uniform_int_distribution<int>(lat_lo, lat_hi)(rng);
   const long double cs = std::cos(static_cast<long double>(l.heading.lb()));
   const long double sn = std::sin(static_cast<long double>(l.heading.lb()));
   std::array<long double, 3> w{}, v{};
@@ -191,6 +195,19 @@ TEST(FlightCertificate, SampledFlightsOfTheModelStayInTheCertifiedTube) {
     if (f.at_tick.size() < c.steps.size()) ++reached;
   }
   EXPECT_EQ(reached, 60u);  // every sampled flight reached the goal within the certified time
+}
+
+// The latency as identified, 0.24-0.34 s (here 0.25-0.3125 s, binary), with the
+// airframe at its midpoints: the zonotope's acting command keeps its correlation
+// over the window of commands that may be in force, and the flight certifies.
+TEST(FlightCertificate, AnUncertainLatencyStillCertifiesAndHolds) {
+  UncertainModel m = airframe_at_midpoints();
+  std::get<LagVelocityModel>(m.dynamics).latency = Interval(0.25, 0.3125);
+  const PiSettings pi = controller();
+  const FlightCertificate c = certify_flight(hall(), m, pi, kPath, zonotope_settings());
+  ASSERT_TRUE(c.certified) << c.reason;
+  std::mt19937_64 rng(17);
+  for (int n = 0; n < 40; ++n) EXPECT_EQ(escapes(c, sample_flight(m, pi, c, rng)), 0u) << "flight " << n;
 }
 
 TEST(FlightCertificate, TheOracleCatchesAWrongModel) {

@@ -118,8 +118,9 @@ class ClosedLoopStepper {
   /// heading) with ki = 0, the tube is a zonotope (zonotope_closed_loop.hpp:
   /// experimental, off by default: sound, tighter while the way point is certain,
   /// but it diverges once switching is uncertain).
+  /// zonotope_hull_factor: ZonotopeClosedLoop's hull_factor (>= 1).
   ClosedLoopStepper(const UncertainModel& model, const ClosedLoopRoute& route, double sensor_box_m,
-                    std::size_t max_branches, bool zonotope = false);
+                    std::size_t max_branches, bool zonotope = false, double zonotope_hull_factor = 1.0);
   ClosedLoopStepper(const ClosedLoopStepper& o);
   ClosedLoopStepper& operator=(const ClosedLoopStepper& o);
   ClosedLoopStepper(ClosedLoopStepper&&) noexcept = default;

@@ -28,6 +28,12 @@
 //     delta in hull(0, u_m - u_first) over the window's commands (plus, before
 //     the known commands, any |u| <= u_max): the first command exactly, the rest
 //     a bounded term (its range from the correlated differences, which are small).
+//     A command's private terms (its noise, its saturation residual: generators
+//     zero in w and v and non-zero in one window command only) are left out of
+//     the differences: the acting command is a mean of the window's commands with
+//     weights >= 0 of unit mass, so its private part lies within the largest
+//     command's private radius, one bounded term (counted in every difference,
+//     they grew with the window: a 12 ms latency spread made the tubes diverge).
 //  3. The true dynamics v' = (k R(psi) a - v)/tau + d differ from the nominal
 //     (k0 R0 a - v)/tau0 by eta = (k R / tau - k0 R0 / tau0) a - (1/tau - 1/tau0) v.
 //     The constant parameters are symbols of their own: p = p0 + D eta_p for
@@ -130,7 +136,7 @@ class ZonotopeClosedLoop {
 
   /// `model` and `route` must outlive the engine.
   ZonotopeClosedLoop(const UncertainModel& model, const ClosedLoopRoute& route, double sensor_box_m,
-                     std::size_t max_branches, std::size_t max_generators = 600);
+                     std::size_t max_branches, std::size_t max_generators = 600, double hull_factor = 1.0);
 
   /// Starts a tube at t0 from the position box w0 and velocity box v0, with the
   /// commands sent before (time order; one sent exactly at t0 is that tick's).
@@ -208,6 +214,7 @@ class ZonotopeClosedLoop {
   const ClosedLoopRoute* route_;
   double r_;
   std::size_t max_branches_, max_generators_;
+  double hull_factor_;  // the acting command's uncorrelated hull is used when this much tighter (>= 1)
   std::array<double, 3> k0_{}, tau0_{}, dmid_{}, drad_{};
   double psi0_ = 0.0, c0_ = 1.0, s0_ = 0.0;
   std::array<double, 3> dk_{}, dtau_{};  // the parameters' radii around k0_, tau0_ (rounded up)
