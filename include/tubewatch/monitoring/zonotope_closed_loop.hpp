@@ -103,15 +103,17 @@
 // Tested against sampled flights of the model, the parameters at their bounds
 // 40 % of the time, 1 s and 3 s tubes (test_drone_model.cpp).
 // Status: experimental, off by default (ClosedLoopSettings::zonotope; `monitor
-// --closed-loop-set zonotope`). With point parameters it keeps the loop's
-// contraction through way point switches. With the identified intervals
+// --closed-loop-set zonotope`). With point airframe parameters (the latency
+// may be an interval) it keeps the loop's contraction: tubes that stay bounded
+// around the goal for as long as they are computed, and the certificates of
+// docs/certification.md. With the identified intervals
 // (examples/models/tello-u2is-drone.yaml, u2is-paper scene, sensor box 5 mm, 1 s,
-// restart chain): data1.txt (first second dropped) mean width 0.158 m (boxes
-// 0.155), max 1.03 m, no collision, c_sub 1; command.txt mean 0.245 m, max 16.8 m,
-// a collision flagged (boxes: 0.155 m, none); 3 s diverges on data1.txt. What
-// still grows: the latency's term when consecutive commands differ (after a
-// switch, at saturation), the many way point branches of a route with 0.25 m
-// spacing, and the run time (1 ms a tick; boxes: a microsecond).
+// restart chain, 2026-12-17): data1.txt (first second dropped) mean width
+// 0.354 m (boxes: 0.173 m), command.txt 0.737 m (boxes: 0.173 m), a collision
+// flagged on both; 3 s diverges. What still grows: the parameters' spread times
+// the set's spread (a fresh term each tick: tau's +-17-47 % above all), the many
+// way point branches of a route with 0.25 m spacing, and the run time (1 ms a
+// tick; boxes: a microsecond).
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
