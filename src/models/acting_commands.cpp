@@ -4,11 +4,13 @@
 #include <cmath>
 #include <limits>
 
+#include "tubewatch/arithmetic/fma_clones.hpp"
 #include "tubewatch/arithmetic/interval_elementary.hpp"
 
 namespace tubewatch {
 
-IntervalVector3 rotate_command(const Interval& heading, const IntervalVector3& u) noexcept {
+// FMA clones (arithmetic/fma_clones.hpp), on the definitions only (see model_flow.cpp).
+TUBEWATCH_FMA_CLONES IntervalVector3 rotate_command(const Interval& heading, const IntervalVector3& u) noexcept {
   if (heading.lb() == 0.0 && heading.ub() == 0.0) return u;
   // The heading is a model constant: its cos and sin enclosures, memoised per
   // thread for the last heading seen (the same Intervals, without two libm calls
@@ -25,7 +27,8 @@ IntervalVector3 rotate_command(const Interval& heading, const IntervalVector3& u
   return {c * u[0] - sn * u[1], sn * u[0] + c * u[1], u[2]};
 }
 
-IntervalVector3 acting_command(const DelayLine& line, const LagVelocityModel& model, double t0, double t1) noexcept {
+TUBEWATCH_FMA_CLONES IntervalVector3 acting_command(const DelayLine& line, const LagVelocityModel& model, double t0,
+                                                    double t1) noexcept {
   const double a = (Interval(t0) - Interval(model.latency.ub())).lb();
   const double b = (Interval(t1) - Interval(model.latency.lb())).ub();
   return rotate_command(model.heading, line.acting(a, b, model.u_max));

@@ -1,6 +1,8 @@
 // The model's flow over one step (the enclosures are derived in model_flow.hpp).
 #include "tubewatch/models/model_flow.hpp"
 
+#include "tubewatch/arithmetic/fma_clones.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -59,7 +61,9 @@ PositionBox OpenLoopPropagator::step(const Interval& dt, const std::array<double
   return step(dt, IntervalVector3{Interval(u[0]), Interval(u[1]), Interval(u[2])});
 }
 
-PositionBox OpenLoopPropagator::step(const Interval& dt, const IntervalVector3& u) {
+// FMA clones (arithmetic/fma_clones.hpp) on the definition only: GCC gives the
+// clones internal linkage, so other files call the exported dispatcher.
+TUBEWATCH_FMA_CLONES PositionBox OpenLoopPropagator::step(const Interval& dt, const IntervalVector3& u) {
   PositionBox over{};
   if (const auto* a = std::get_if<AffineVelocityModel>(&model_->dynamics)) {
     if (model_->variation == ParameterVariation::kPerSample) {
@@ -170,7 +174,8 @@ LagStepCoefficients lag_step_coefficients(const Interval& dt, const Interval& ta
 }
 
 
-Interval lag_axis_advance(const Interval& dt, const LagStepCoefficients& c, const Interval& ku, const Interval& tau,
+TUBEWATCH_FMA_CLONES Interval lag_axis_advance(const Interval& dt, const LagStepCoefficients& c, const Interval& ku,
+                                               const Interval& tau,
                           const Interval& beta_v, Interval& w, Interval& v) noexcept {
   const Interval v_inf = ku + tau * beta_v;
   const Interval v0 = v;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "tubewatch/arithmetic/fma_clones.hpp"
 #include "tubewatch/models/acting_commands.hpp"
 
 namespace tubewatch {
@@ -22,7 +23,8 @@ void VelocityHistory::widen_last_command(const IntervalVector3& command) noexcep
   for (std::size_t i = 0; i < 3; ++i) u[i] |= command[i];
 }
 
-Interval lag_axis_velocity_enclosure(const VelocityHistory& h, std::size_t i, double sensor_box_m,
+// FMA clones (arithmetic/fma_clones.hpp), on the definition only (see model_flow.cpp).
+TUBEWATCH_FMA_CLONES Interval lag_axis_velocity_enclosure(const VelocityHistory& h, std::size_t i, double sensor_box_m,
                                      const Interval& k, const Interval& tau, const Interval& beta_v, double v_max,
                                      int iterations, bool* contradicted) noexcept {
   // The window lengths (samples back): dense at the short end, where the optimum

@@ -83,7 +83,7 @@ class OpenLoopPropagator {
   PositionBox step(const Interval& dt, const std::array<double, 3>& u);
   /// The same for a command known only to lie in [u] (closed loop): every command
   /// of the box may be held, so the result encloses all of them.
-  PositionBox step(const Interval& dt, const IntervalVector3& u);
+  PositionBox step(const Interval& dt, const IntervalVector3& u);  // FMA clones (model_flow.cpp)
 
   const PositionBox& position() const noexcept { return position_; }
   /// Replace the state by the hull of this state and `other`'s (same model and

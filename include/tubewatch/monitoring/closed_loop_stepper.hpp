@@ -49,6 +49,7 @@
 #include <span>
 #include <vector>
 
+#include "tubewatch/arithmetic/fma_clones.hpp"
 #include "tubewatch/arithmetic/interval.hpp"
 #include "tubewatch/control/pi_controller.hpp"
 #include "tubewatch/control/pi_settings.hpp"
@@ -62,12 +63,6 @@
 #include "tubewatch/models/uncertain_model.hpp"
 #include "tubewatch/monitoring/zonotope_closed_loop.hpp"
 
-// GCC function multi-versioning exists for x86-64 only; elsewhere one build.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define TUBEWATCH_FMA_CLONES [[gnu::target_clones("fma", "default")]]
-#else
-#define TUBEWATCH_FMA_CLONES
-#endif
 
 namespace tubewatch {
 
@@ -191,7 +186,7 @@ class ClosedLoopStepper {
   /// its position intersected with the box the switch test leaves (.cpp).
   void restrict_to_reach(Branch& br, const Vec3& p, double reach_sq) const;
   /// The general tick: the command box from the PI law on the noisy box, held.
-  PositionBox tick(Branch& br, const Interval& dt) const;
+  TUBEWATCH_FMA_CLONES PositionBox tick(Branch& br, const Interval& dt) const;
   /// The monotone affine tick with ki = 0 (preconditions in the .cpp). Compiled
   /// twice, for CPUs with and without the FMA instruction, chosen at load time
   /// (GCC function multi-versioning): std::fma, which decides the side of every

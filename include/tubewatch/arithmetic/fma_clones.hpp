@@ -1,0 +1,16 @@
+#pragma once
+// TUBEWATCH_FMA_CLONES: a function compiled twice, for CPUs with and without the
+// FMA instruction, chosen at load time (GCC function multi-versioning). Why: the
+// directed roundings (rounding.hpp) decide the side of each product's error with
+// std::fma, which without -mfma is a call into libm through the PLT; in a clone
+// for FMA CPUs it is one instruction, and the header functions inlined into the
+// clone get it too. Both clones give the same doubles (fma is correctly rounded
+// either way): the closed-loop regression suite compares them bit for bit with
+// the reference (TUBEWATCH_TICK_ROUNDING paths) on every run. Worth it on a hot
+// function that does much interval arithmetic per call (the ifunc dispatch costs
+// an indirect call). GCC on x86-64 only; elsewhere one build.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define TUBEWATCH_FMA_CLONES [[gnu::target_clones("fma", "default")]]
+#else
+#define TUBEWATCH_FMA_CLONES
+#endif
