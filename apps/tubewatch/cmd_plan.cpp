@@ -28,6 +28,7 @@ struct PlanOptions {
   double max_segment = 0.0;
   bool shortcut = false;
   std::string out;
+  std::string path;
   std::string tree;
   bool json = false;
   // Certified planning (issue 15).
@@ -50,8 +51,16 @@ void run_plan(const PlanOptions& o) {
       if (it % 1000 == 0) std::cerr << "\riteration " << it << "  best cost " << best << " m   " << std::flush;
     };
   }
-  PlanResult r = planner->plan(scene, s, progress);
-  if (progress) std::cerr << '\n';
+  PlanResult r;
+  if (!o.path.empty()) {
+    // A given path (with --certify: certify it instead of a new plan).
+    r.path = read_path_csv(o.path);
+    r.success = true;
+    r.cost = path_length(r.path);
+  } else {
+    r = planner->plan(scene, s, progress);
+    if (progress) std::cerr << '\n';
+  }
   if (!r.success) {
     throw std::runtime_error("no path found in " + std::to_string(r.iterations) + " iterations (" +
                              std::to_string(r.vertices) + " vertices); try more --iterations or a larger --step");
@@ -130,6 +139,10 @@ const Registration register_plan{{20, "plan", "Plan a collision-free path with R
                               ->check(CLI::NonNegativeNumber);
                           sub.add_flag("--shortcut", o->shortcut, "Shortcut the path (keeps it collision-free)");
                           sub.add_option("--out", o->out, "Path CSV to write (x,y,z)")->required();
+                          sub.add_option("--path", o->path,
+                                         "Take this path (x,y,z CSV) instead of planning one (with --certify: "
+                                         "certify it)")
+                              ->check(CLI::ExistingFile);
                           sub.add_option("--tree", o->tree, "Tree CSV to write (x0,y0,z0,x1,y1,z1 per edge)");
                           sub.add_flag("--json", o->json, "Print a JSON summary on stdout");
                           sub.add_flag("--certify", o->certify,

@@ -172,6 +172,16 @@ TEST(CliPlan, CertifiesAndTheMonitorReChecksTheCertificate) {
   j = nlohmann::json::parse(r.out);
   EXPECT_FALSE(j["certified"].get<bool>());
   EXPECT_NE(j["reason"].get<std::string>().find("tube"), std::string::npos);
+  // --path certifies a given path instead of a new plan: the straight flight.
+  const fs::path straight = d / "straight.csv";
+  std::ofstream(straight) << "x,y,z\n0,0,1\n1.2,0,1\n";
+  r = run_cli("plan --scene '" + scene.string() + "' --path '" + straight.string() + "' --spacing 0 --out '" +
+              out.string() + "' --json --certify --zonotope --model '" + model.string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["certified"].get<bool>());
+  EXPECT_EQ(j["waypoints"], 2);
+  EXPECT_EQ(read_path_csv(out).size(), 2u);
   // --certify without a model is an error.
   EXPECT_NE(run_cli("plan --certify --out '" + out.string() + "'").status, 0);
 }
