@@ -22,7 +22,18 @@ fi
 skip=long
 # Under the sanitizers, the browser test (label browser: a web page in Chromium) is
 # left out; the plain build runs it.
-if [[ "$dir" == build-asan ]]; then skip="long|browser"; fi
+# Three of the slowest tests under the sanitizers (25-53 s each there) are left out
+# of that run only, to keep .ci/run under 30 minutes on 2 cores (issue 13); the plain
+# run has them, and the sanitizer run covers their code through faster tests:
+#   DroneModel.ZonotopeClosedLoopContainsTheTrueFlight (the zonotope: FlightCertificate.*),
+#   DroneModel.IdentificationIsPhysicalProvedAndCrossValidated (identify_drone:
+#     DroneModel.AirframeIntervalsSpanTheFitsWithoutEachBlock, CliIdentify.*),
+#   CliPlan.CertifiesAndTheMonitorReChecksTheCertificate (the library: CertificateFile.*).
+exclude=()
+if [[ "$dir" == build-asan ]]; then
+  skip="long|browser"
+  exclude=(-E "^(DroneModel\.ZonotopeClosedLoopContainsTheTrueFlight|DroneModel\.IdentificationIsPhysicalProvedAndCrossValidated|CliPlan\.CertifiesAndTheMonitorReChecksTheCertificate)$")
+fi
 cmake -S . -B "$dir" "${opts[@]}" >/dev/null
 cmake --build "$dir" -j2
-ctest --test-dir "$dir" -LE "$skip" --output-on-failure -j2
+ctest --test-dir "$dir" -LE "$skip" "${exclude[@]}" --output-on-failure -j2
