@@ -50,8 +50,7 @@ void run(const MissionOptions& o) {
   if (o.seed) st.seed = *o.seed;
   Scene scene = !o.scene.empty() ? load_scene(o.scene) : (mf.scene ? load_scene(*mf.scene) : u2is_scene());
   const std::string model_name = !o.model.empty() ? o.model : mf.model.value_or("sim-drone");
-  const std::optional<UncertainModel> preset = model_preset(model_name);
-  const UncertainModel model = preset ? *preset : load_model(model_name);
+  const UncertainModel model = model_by_name(model_name);
 
   const MissionResult r = run_mission(scene, model, st);
   const nlohmann::json j = to_json(r);

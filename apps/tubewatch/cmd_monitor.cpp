@@ -99,10 +99,6 @@ std::vector<double> parse_horizons(const std::string& text) {
   return hs;
 }
 
-UncertainModel resolve_model(const std::string& name) {
-  if (auto m = model_preset(name)) return *m;
-  return load_model(name);
-}
 
 
 // A number for JSON: null when it is undefined (a score without comparisons) or
@@ -191,7 +187,7 @@ void run_online(const MonitorOptions& o) {
 
   const FlightLog log = drop_first_seconds(read_flight_log(o.log), o.skip);
   const Scene scene = o.scene.empty() ? u2is_scene() : load_scene(o.scene);
-  const UncertainModel model = resolve_model(o.model);
+  const UncertainModel model = model_by_name(o.model);
   st.monitor.sensor_box_m = sensor_box_for(o, model);
   if (!o.path.empty()) st.closed_loop.path = read_path_csv(o.path);
   const OnlineReplayResult r = replay_online(log, scene, model, st);
@@ -272,7 +268,7 @@ void run_online(const MonitorOptions& o) {
 void run_certificate_check(const MonitorOptions& o) {
   const CertificateInputs in = read_certificate(o.certificate);
   const Scene scene = o.scene.empty() ? u2is_scene() : load_scene(o.scene);
-  const UncertainModel model = resolve_model(o.model);
+  const UncertainModel model = model_by_name(o.model);
   const CertificateCheck c = recheck_certificate(in, scene, model);
   if (o.json) {
     nlohmann::json j;
@@ -304,7 +300,7 @@ void run_monitor(const MonitorOptions& o) {
   }
   const FlightLog log = drop_first_seconds(read_flight_log(o.log), o.skip);
   const Scene scene = o.scene.empty() ? u2is_scene() : load_scene(o.scene);
-  const UncertainModel model = resolve_model(o.model);
+  const UncertainModel model = model_by_name(o.model);
 
   MonitorSettings st;
   if (o.mode == "open-loop") {

@@ -74,8 +74,7 @@ void run_plan(const PlanOptions& o) {
   std::string model_name;
   if (o.certify) {
     if (o.model.empty()) throw SettingError("plan --certify needs --model (a preset or a model YAML)");
-    const std::optional<UncertainModel> preset = model_preset(o.model);
-    const UncertainModel model = preset ? *preset : load_model(o.model);
+    const UncertainModel model = model_by_name(o.model);
     model_name = model.name.empty() ? o.model : model.name;
     cs.sensor_box_m = o.sensor_box;
     cs.zonotope = o.zonotope;

@@ -15,10 +15,6 @@
 namespace tubewatch {
 namespace {
 
-AlignedBox to_aligned(const PositionBox& b) {
-  return {{b[0].lb(), b[1].lb(), b[2].lb()}, {b[0].ub(), b[1].ub(), b[2].ub()}};
-}
-
 std::string fixed(double x, int digits = 3) {
   std::ostringstream o;
   o.setf(std::ios::fixed);
@@ -161,14 +157,9 @@ FlightCertificate certify_flight(const Scene& scene, const UncertainModel& model
     }
     // The clearance: to each obstacle where it may be over the period, and to
     // the shrunk arena's faces.
-    const AlignedBox ob = to_aligned(over);
+    const AlignedBox ob = to_aligned_box(over);
     for (std::size_t i = 0; i < obstacles.size(); ++i) {
-      PositionBox o = obstacles.inflated(i);
-      if (const auto& v = scene.obstacles[i].velocity) {
-        const Interval during(t.lb(), t1.ub());
-        for (std::size_t a = 0; a < 3; ++a) o[a] = o[a] + during * Interval((*v)[a][0], (*v)[a][1]);
-      }
-      cert.clearance_m = std::min(cert.clearance_m, box_gap(ob, to_aligned(o)));
+      cert.clearance_m = std::min(cert.clearance_m, box_gap(ob, to_aligned_box(obstacles.swept(i, t.lb(), t1.ub()))));
     }
     for (std::size_t a = 0; a < 3; ++a) {
       cert.clearance_m = std::min({cert.clearance_m, over[a].lb() - arena[a].lb(), arena[a].ub() - over[a].ub()});

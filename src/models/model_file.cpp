@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <numbers>
 #include <set>
 #include <sstream>
@@ -204,6 +205,11 @@ UncertainModel parse_model(std::string_view yaml, const std::string& source_name
     throw InputError({source_name, e.mark.line >= 0 ? static_cast<std::size_t>(e.mark.line) + 1 : 0, "(structure)"},
                      e.msg);
   }
+}
+
+UncertainModel model_by_name(const std::string& name) {
+  if (std::optional<UncertainModel> preset = model_preset(name)) return *std::move(preset);
+  return load_model(name);
 }
 
 UncertainModel load_model(const std::filesystem::path& path) {

@@ -22,13 +22,18 @@ ObstacleSets::ObstacleSets(const Scene& scene, double inflation_m) {
   }
 }
 
+PositionBox ObstacleSets::swept(std::size_t i, double t0, double t1) const {
+  PositionBox ob = boxes_.at(i);
+  if (velocity_[i]) {
+    const Interval t(std::min(t0, t1), std::max(t0, t1));
+    for (std::size_t a = 0; a < 3; ++a) ob[a] = ob[a] + t * (*velocity_[i])[a];
+  }
+  return ob;
+}
+
 void ObstacleSets::check(const PositionBox& box, double t0, double t1, CollisionVerdict* verdict) const {
   for (std::size_t i = 0; i < boxes_.size(); ++i) {
-    PositionBox ob = boxes_[i];
-    if (velocity_[i]) {
-      const Interval t(std::min(t0, t1), std::max(t0, t1));
-      for (std::size_t a = 0; a < 3; ++a) ob[a] = ob[a] + t * (*velocity_[i])[a];
-    }
+    const PositionBox ob = swept(i, t0, t1);
     if (!boxes_meet(box, ob)) continue;
     if (!verdict->possible || t0 < verdict->first_t) {
       verdict->possible = true;

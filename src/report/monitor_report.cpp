@@ -19,10 +19,6 @@ std::string interval_text(const Interval& x) {
   return os.str();
 }
 
-AlignedBox to_aligned(const PositionBox& b) {
-  return {{b[0].lb(), b[1].lb(), b[2].lb()}, {b[0].ub(), b[1].ub(), b[2].ub()}};
-}
-
 // The colour rule of a tube box: kCollision when it meets an inflated obstacle,
 // else kLeavesArena when it is not inside the arena, else kFree.
 struct BoxColouring {
@@ -55,13 +51,13 @@ std::vector<FigureBox> tube_figure_boxes(const HorizonResult& h, const Scene& sc
   std::size_t n = 0;
   for (const MonitoredTube& t : h.tubes) {
     if (t.steps.empty()) {
-      if (n++ % every == 0) out.push_back({to_aligned(t.start_box), verdict(t.start_box)});
+      if (n++ % every == 0) out.push_back({to_aligned_box(t.start_box), verdict(t.start_box)});
       continue;
     }
     for (std::size_t k = 0; k < t.steps.size(); ++k) {
       // Keep the last step of each tube too: the end of a tube is what the reader looks for.
       if (n++ % every == 0 || k + 1 == t.steps.size()) {
-        out.push_back({to_aligned(t.steps[k].over_step), verdict(t.steps[k].over_step)});
+        out.push_back({to_aligned_box(t.steps[k].over_step), verdict(t.steps[k].over_step)});
       }
     }
   }
@@ -80,7 +76,7 @@ ViewerTubeSet viewer_tube_set(const HorizonResult& h, const Scene& scene, double
     v.model_failure = t.model_contradicted;
     for (const Comparison& c : t.comparisons) v.model_failure = v.model_failure || !c.inside;
     auto add = [&](const PositionBox& b, double t_end) {
-      v.boxes.push_back(to_aligned(b));
+      v.boxes.push_back(to_aligned_box(b));
       v.box_t_end.push_back(t_end - t0);
       v.verdicts.push_back(verdict(b));
     };

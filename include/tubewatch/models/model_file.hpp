@@ -36,6 +36,10 @@ namespace tubewatch {
 /// Reads and validates a model file (name defaults to the file's stem).
 UncertainModel load_model(const std::filesystem::path& path);
 
+/// A preset by its name (model_preset: paper, paper-eq8, sim-drone), else the model
+/// file of that path (load_model): what every command's --model takes.
+UncertainModel model_by_name(const std::string& name);
+
 /// Parses model YAML; `source_name` is used in messages.
 UncertainModel parse_model(std::string_view yaml, const std::string& source_name);
 

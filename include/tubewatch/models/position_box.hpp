@@ -27,6 +27,11 @@ inline PositionBox to_position_box(const AlignedBox& b) noexcept {
   return {Interval(b.min.x, b.max.x), Interval(b.min.y, b.max.y), Interval(b.min.z, b.max.z)};
 }
 
+/// The PositionBox as a closed AlignedBox (exact: the same bounds).
+inline AlignedBox to_aligned_box(const PositionBox& b) noexcept {
+  return {{b[0].lb(), b[1].lb(), b[2].lb()}, {b[0].ub(), b[1].ub(), b[2].ub()}};
+}
+
 /// a and b share a point (exact; closed boxes, so touching faces meet).
 inline bool boxes_meet(const PositionBox& a, const PositionBox& b) noexcept {
   return a[0].intersects(b[0]) && a[1].intersects(b[1]) && a[2].intersects(b[2]);

@@ -32,6 +32,9 @@ class ObstacleSets {
 
   std::size_t size() const noexcept { return boxes_.size(); }
   const PositionBox& inflated(std::size_t i) const { return boxes_.at(i); }
+  /// Where inflated obstacle i may be at some time of [t0, t1] (its box for a
+  /// static one; outward-rounded, see the file comment).
+  PositionBox swept(std::size_t i, double t0, double t1) const;
 
  private:
   PositionBox arena_{};
