@@ -4,6 +4,7 @@
 // OnlineMonitor sample by sample, its events, counts and latency per update.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -25,6 +26,7 @@
 #include "tubewatch/monitoring/monitor.hpp"
 #include "tubewatch/monitoring/online_replay.hpp"
 #include "tubewatch/monitoring/paper_reference.hpp"
+#include "tubewatch/monitoring/sampled_tube.hpp"
 #include "tubewatch/report/html_report.hpp"
 #include "tubewatch/report/monitor_report.hpp"
 #include "tubewatch/scene/default_scene.hpp"
@@ -50,6 +52,8 @@ struct MonitorOptions {
   std::optional<double> warm_up;
   std::string integrator = "exact";
   std::string closed_loop_set = "box";
+  std::size_t sampled_flights = 0;
+  std::uint64_t seed = 1;
   std::vector<std::string> given;  ///< the options given on the command line (for --online's checks)
 
   bool was_given(const std::string& name) const { return std::find(given.begin(), given.end(), name) != given.end(); }
@@ -329,9 +333,29 @@ void run_monitor(const MonitorOptions& o) {
   st.closed_loop.zonotope = closed_loop_set_is_zonotope(o.closed_loop_set);
   if (!o.path.empty()) st.closed_loop.path = read_path_csv(o.path);
   st.integrator = o.integrator;
-  st.keep_steps = !o.report.empty();  // the figures need every step's boxes
+  if (o.sampled_flights > 0 && st.mode != MonitorMode::kClosedLoop) {
+    throw SettingError("--sampled-flights: closed loop only (--mode closed-loop)");
+  }
+  // The figures need every step's boxes; so does the sampled flights' check.
+  st.keep_steps = !o.report.empty() || o.sampled_flights > 0;
 
   const MonitorResult r = monitor_flight(log, scene, model, st);
+  // --sampled-flights: the model's own flights from each tube's start set
+  // (monitoring/sampled_tube.hpp): the width no engine can remove, and a check.
+  std::vector<TubeTightness> sampled;
+  if (o.sampled_flights > 0) {
+    for (const HorizonResult& h : r.horizons) {
+      sampled.push_back(measure_tightness(log, model, st, h.tubes, {o.sampled_flights, o.seed}));
+    }
+  }
+  std::size_t escapes = 0;
+  for (const TubeTightness& t : sampled) escapes += t.escapes;
+  auto fail_on_escapes = [&] {
+    if (escapes > 0) {
+      throw std::runtime_error("sampled flights of the model left the tube at " + std::to_string(escapes) +
+                               " compared samples: the tube is not an enclosure (a bug; please report it)");
+    }
+  };
   std::string report_path;
   if (!o.report.empty()) {
     const bool paper = log.format == LogFormat::kAuthorsCommandTxt && st.mode == MonitorMode::kOpenLoop;
@@ -358,6 +382,18 @@ void run_monitor(const MonitorOptions& o) {
       e["mean_width_m"] = json_number(h.scores.mean_width_m);
       e["max_width_m"] = json_number(h.scores.max_width_m);
       e["tubes"] = h.tubes.size();
+      if (!sampled.empty()) {
+        const TubeTightness& t = sampled[j["horizons"].size()];
+        nlohmann::json sj;
+        sj["flights_per_tube"] = o.sampled_flights;
+        sj["seed"] = o.seed;
+        sj["tubes"] = t.tubes;
+        sj["comparisons"] = t.comparisons;
+        sj["mean_width_m"] = json_number(t.comparisons ? t.sampled_mean_width_m : NAN);
+        sj["tube_mean_width_m"] = json_number(t.comparisons ? t.tube_mean_width_m : NAN);
+        sj["escapes"] = t.escapes;
+        e["sampled"] = sj;
+      }
       j["horizons"].push_back(e);
     }
     j["model"] = model_json(model);
@@ -369,6 +405,7 @@ void run_monitor(const MonitorOptions& o) {
     j["runtime_s"] = r.runtime_s;
     if (!report_path.empty()) j["report"] = report_path;
     std::cout << j.dump(2) << '\n';
+    fail_on_escapes();
     return;
   }
 
@@ -378,8 +415,17 @@ void run_monitor(const MonitorOptions& o) {
             << st.integrator << "\n";
   const bool show_paper = log.format == LogFormat::kAuthorsCommandTxt && st.mode == MonitorMode::kOpenLoop;
   std::cout << format_score_table(r.horizons, show_paper);
+  for (std::size_t i = 0; i < sampled.size(); ++i) {
+    const TubeTightness& t = sampled[i];
+    std::cout << std::setprecision(4) << "sampled flights, " << r.horizons[i].horizon_s << " s: " << o.sampled_flights
+              << " per tube (seed " << o.seed << "), " << t.tubes << " tubes, " << t.comparisons
+              << " samples: mean width " << t.sampled_mean_width_m << " m sampled, " << t.tube_mean_width_m
+              << " m tube (x" << (t.sampled_mean_width_m > 0 ? t.tube_mean_width_m / t.sampled_mean_width_m : NAN)
+              << "); outside the tube: " << t.escapes << '\n';
+  }
   std::cout << std::setprecision(4) << "runtime " << r.runtime_s << " s\n";
   if (!report_path.empty()) std::cout << "report: " << report_path << '\n';
+  fail_on_escapes();
 }
 
 const Registration register_monitor{{40, "monitor", "Monitor a flight log with guaranteed tubes (the paper's scores)",
@@ -439,6 +485,12 @@ const Registration register_monitor{{40, "monitor", "Monitor a flight log with g
                                          "Open-loop propagation: exact (closed forms) or a validated method: "
                                          "heun, euler, rk4, taylor")
                               ->capture_default_str();
+                          sub.add_option("--sampled-flights", o->sampled_flights,
+                                         "Closed loop, drone model: fly N of the model's own flights from each "
+                                         "tube's start set and report their width beside the tube's "
+                                         "(monitoring/sampled_tube.hpp); 0: off")
+                              ->capture_default_str();
+                          sub.add_option("--seed", o->seed, "Seed of the sampled flights")->capture_default_str();
                           sub.add_option("--closed-loop-set", o->closed_loop_set,
                                          "Closed loop: the set propagated, box or zonotope (the drone model's "
                                          "zonotope, zonotope_closed_loop.hpp)")

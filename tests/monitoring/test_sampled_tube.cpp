@@ -1,0 +1,101 @@
+// Sampled closed-loop flights (monitoring/sampled_tube.hpp) on the authors' real
+// flights, with the model identified on command.txt: every sampled position lies in
+// the closed-loop tube (an oracle on real start sets), the sampled hull is narrower
+// than the tube, a model the tube was not computed with escapes it, and the figures
+// are a function of the seed.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "support/shared_data.hpp"
+#include "tubewatch/core/error.hpp"
+#include "tubewatch/identification/identify.hpp"
+#include "tubewatch/io/flight_log_csv.hpp"
+#include "tubewatch/models/model_file.hpp"
+#include "tubewatch/monitoring/monitor.hpp"
+#include "tubewatch/monitoring/sampled_tube.hpp"
+#include "tubewatch/scene/scene_file.hpp"
+
+namespace tubewatch {
+namespace {
+
+const std::string kSource = TUBEWATCH_SOURCE_DIR;
+
+UncertainModel drone() { return load_model(kSource + "/examples/models/tello-u2is-drone.yaml"); }
+
+MonitorSettings closed_loop() {
+  MonitorSettings s;
+  s.mode = MonitorMode::kClosedLoop;
+  s.sensor_box_m = 0.005;
+  s.keep_steps = true;
+  return s;
+}
+
+// data1.txt is held out (the model was identified on command.txt only).
+TEST(SampledTube, FlightsOfTheModelStayInsideTheTubesOfAHeldOutFlight) {
+  TW_REQUIRE_SHARED(path, "data/tello-u2is/data1.txt");
+  const FlightLog log = drop_first_seconds(read_flight_log(path), 1.0);
+  const Scene scene = load_scene(kSource + "/examples/scenes/u2is-paper.yaml");
+  const UncertainModel m = drone();
+  const MonitorSettings st = closed_loop();
+  for (const double h : {1.0, 3.0}) {
+    const HorizonResult r = monitor_horizon(log, scene, m, st, h);
+    const TubeTightness t = measure_tightness(log, m, st, r.tubes, {24, 7});
+    EXPECT_GT(t.tubes, 5u) << h;
+    EXPECT_GT(t.checked, 3000u) << h;
+    EXPECT_EQ(t.checked, t.comparisons) << h;
+    EXPECT_EQ(t.escapes, 0u) << h;
+    EXPECT_GT(t.sampled_mean_width_m, 0.02) << h;  // the flights differ: the model is not a point
+    EXPECT_LT(t.sampled_mean_width_m, t.tube_mean_width_m) << h;
+    EXPECT_NEAR(t.tube_mean_width_m, r.scores.mean_width_m, 1e-9) << h;  // every comparison sampled
+  }
+}
+
+// A drone 40 % faster than the model says leaves the model's tubes: the check can fail.
+TEST(SampledTube, AFasterDroneThanTheModelEscapesTheTubes) {
+  TW_REQUIRE_SHARED(path, "data/tello-u2is/command.txt");
+  const FlightLog log = drop_first_seconds(read_flight_log(path), 1.0);
+  const Scene scene = load_scene(kSource + "/examples/scenes/u2is-paper.yaml");
+  const UncertainModel m = drone();
+  const MonitorSettings st = closed_loop();
+  const HorizonResult r = monitor_horizon(log, scene, m, st, 3.0);
+  UncertainModel fast = m;
+  LagVelocityModel& l = std::get<LagVelocityModel>(fast.dynamics);
+  for (Interval& k : l.k) k = Interval(k.ub() * 1.4, k.ub() * 1.5);
+  const TubeTightness t = measure_tightness(log, fast, st, r.tubes, {16, 3});
+  EXPECT_GT(t.escapes, 0u);
+}
+
+TEST(SampledTube, TheSameSeedGivesTheSameFigures) {
+  TW_REQUIRE_SHARED(path, "data/tello-u2is/command.txt");
+  const FlightLog log = drop_first_seconds(read_flight_log(path), 1.0);
+  const UncertainModel m = drone();
+  const MonitorSettings st = closed_loop();
+  const SampledTube a = sample_closed_loop_tube(log, m, st, 500, 600, 8, 11);
+  const SampledTube b = sample_closed_loop_tube(log, m, st, 500, 600, 8, 11);
+  const SampledTube c = sample_closed_loop_tube(log, m, st, 500, 600, 8, 12);
+  ASSERT_EQ(a.hull.size(), 100u);
+  bool differs = false;
+  for (std::size_t i = 0; i < a.hull.size(); ++i) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      EXPECT_EQ(a.hull[i][k].lb(), b.hull[i][k].lb());
+      EXPECT_EQ(a.hull[i][k].ub(), b.hull[i][k].ub());
+      differs = differs || a.hull[i][k].lb() != c.hull[i][k].lb();
+    }
+  }
+  EXPECT_TRUE(differs);
+}
+
+TEST(SampledTube, RefusesWhatItCannotSample) {
+  TW_REQUIRE_SHARED(path, "data/tello-u2is/command.txt");
+  const FlightLog log = drop_first_seconds(read_flight_log(path), 1.0);
+  MonitorSettings st = closed_loop();
+  EXPECT_THROW(sample_closed_loop_tube(log, model_by_name("paper"), st, 500, 600, 8, 1), SettingError);
+  EXPECT_THROW(sample_closed_loop_tube(log, drone(), st, 500, 600, 0, 1), SettingError);
+  EXPECT_THROW(sample_closed_loop_tube(log, drone(), st, 600, 500, 8, 1), SettingError);
+  st.closed_loop.ki = 0.1;
+  EXPECT_THROW(sample_closed_loop_tube(log, drone(), st, 500, 600, 8, 1), SettingError);
+}
+
+}  // namespace
+}  // namespace tubewatch
