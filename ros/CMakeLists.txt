@@ -35,7 +35,7 @@ list(REMOVE_DUPLICATES TW_ROS_INCLUDE_DIRS)
 #   tubewatch_ros     C++20, includes tubewatch: FlightLog <-> bag, tubes as boxes,
 #                     the node's logic (NodeCore, TubePredictor, NodeFacade) and its
 #                     direct Tello driver (TelloDriver over TelloClient)
-add_library(tubewatch_ros_io STATIC src/bag_records.cpp src/ros_messages.cpp)
+add_library(tubewatch_ros_io STATIC src/bag_records.cpp src/bag_structure.cpp src/ros_messages.cpp)
 set_target_properties(tubewatch_ros_io PROPERTIES CXX_STANDARD 17)
 target_include_directories(tubewatch_ros_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # ROS headers are not -Wpedantic clean: SYSTEM keeps their warnings out of ours.

@@ -19,6 +19,7 @@
 #include <system_error>
 
 #include "tubewatch/core/error.hpp"
+#include "tubewatch_ros/bag_structure.hpp"
 #include "tubewatch_ros/ros_messages.hpp"
 
 namespace tubewatch::rosbridge {
@@ -102,6 +103,10 @@ std::string mocap_pose_topic(const std::string& body) { return "/mocap_node/" + 
 
 BagFlightRecords read_bag_records(const std::string& path, const BagTopics& tp) {
   BagFlightRecords rec;
+  // rosbag allocates the lengths it reads before checking them against the file
+  // (bag_structure.hpp): every length is checked first.
+  if (!std::filesystem::exists(path)) throw InputError({path, 0, ""}, "cannot read the bag: no such file");
+  check_bag_structure(path);
   rosbag::Bag bag;
   try {
     bag.open(path, rosbag::bagmode::Read);

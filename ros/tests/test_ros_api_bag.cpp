@@ -12,6 +12,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <random>
@@ -19,6 +21,7 @@
 
 #include "tubewatch/core/error.hpp"
 #include "tubewatch_ros/bag_records.hpp"
+#include "tubewatch_ros/bag_structure.hpp"
 
 namespace tubewatch::rosbridge {
 namespace {
@@ -166,6 +169,78 @@ TEST(RosBagApi, ErrorsNameTheBagTheMessageAndTheTopic) {
     bag.write("/vrpn_client_node/t/pose", at_ns(2'000'000'000), c);
   }
   EXPECT_THROW(read_bag_records(wrong, BagTopics{}), InputError);
+}
+
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void write_bytes(const std::string& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary) << bytes;
+}
+
+// The InputError's field ("byte N") and message, or "" when it does not throw one.
+std::string structure_error(const std::string& path) {
+  try {
+    check_bag_structure(path);
+  } catch (const InputError& e) {
+    return e.where().field + ": " + e.message();
+  }
+  return "";
+}
+
+std::uint32_t u32(const std::string& b, std::size_t at) {
+  return static_cast<std::uint32_t>(static_cast<unsigned char>(b[at])) |
+         static_cast<std::uint32_t>(static_cast<unsigned char>(b[at + 1])) << 8 |
+         static_cast<std::uint32_t>(static_cast<unsigned char>(b[at + 2])) << 16 |
+         static_cast<std::uint32_t>(static_cast<unsigned char>(b[at + 3])) << 24;
+}
+
+void put_u32(std::string& b, std::size_t at, std::uint32_t v) {
+  for (int i = 0; i < 4; ++i) b[at + static_cast<std::size_t>(i)] = static_cast<char>((v >> (8 * i)) & 0xff);
+}
+
+// Bags rosbag writes (uncompressed and bz2 chunks) pass the length check; the fuzz
+// finding (a record header length of 3 GB in a 9 KB file, which made rosbag
+// allocate it) and lengths patched past the file are InputErrors naming the byte,
+// and read_bag_records stops there before rosbag allocates anything.
+TEST(RosBagApi, LengthsPastTheFileAreRefusedBeforeRosbagReadsThem) {
+  for (const auto compression : {rosbag::compression::Uncompressed, rosbag::compression::BZ2}) {
+    const std::string path = temp_bag(compression == rosbag::compression::BZ2 ? "valid-bz2.bag" : "valid.bag");
+    {
+      rosbag::Bag bag(path, rosbag::bagmode::Write);
+      bag.setCompression(compression);
+      for (std::int64_t i = 0; i < 200; ++i) {
+        const std::int64_t ns = 2'000'000'000 + i * 10'000'000;
+        bag.write("/vrpn_client_node/t/pose", at_ns(ns), pose_msg(ns, 0.01 * static_cast<double>(i), 0, 1));
+      }
+    }
+    EXPECT_EQ(structure_error(path), "");
+    EXPECT_EQ(read_bag_records(path, BagTopics{}).poses.size(), 200u);
+
+    // The first chunk record follows the 4096-byte bag header record.
+    const std::string good = file_bytes(path);
+    const std::size_t chunk = 13 + 4 + u32(good, 13) + 4 + u32(good, 13 + 4 + u32(good, 13));
+    std::string bad = good;
+    put_u32(bad, chunk, 0xB87D4BC3u);
+    write_bytes(path, bad);
+    EXPECT_NE(structure_error(path).find("byte " + std::to_string(chunk) + ": record header length"),
+              std::string::npos)
+        << structure_error(path);
+    EXPECT_THROW(read_bag_records(path, BagTopics{}), InputError);
+
+    write_bytes(path, good.substr(0, good.size() / 2));
+    EXPECT_NE(structure_error(path), "");
+    EXPECT_THROW(read_bag_records(path, BagTopics{}), InputError);
+  }
+  const std::string found = std::string(TUBEWATCH_ROS_TEST_DIR) + "/fuzz_regressions/rosbag-oom-record-header-length.bag";
+  EXPECT_EQ(structure_error(found), "byte 4117: record header length 3095245507 runs past the file (5154 bytes left)");
+  EXPECT_THROW(read_bag_records(found, BagTopics{}), InputError);
+
+  const std::string text = temp_bag("text.bag");
+  write_bytes(text, "x,y,z\n1,2,3\n");
+  EXPECT_NE(structure_error(text).find("not a ROS bag"), std::string::npos);
 }
 
 TEST(RosBagApi, MarkerBagHoldsOneCubePerBox) {
