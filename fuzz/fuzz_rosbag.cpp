@@ -5,13 +5,16 @@
 // a finding. rosbag and roscpp_serialization are Debian's builds: the fuzzer gets no
 // coverage from inside them and ASan sees only their allocations.
 //
-// Open finding (not fixed): rosbag::Bag::open trusts a record's header length and
-// allocates it before checking it against the file (Bag::readHeader ->
-// Buffer::ensureCapacity: malloc(1157627904) from a 15 KB input), an out-of-memory
-// within seconds. A fix belongs before rosbag: a walk over the bag's records
-// checking every length field against the file size (and chunk sizes before
-// decompression), in read_bag_records. The target is also slow: 4 executions per
-// second in its one 60 s run (a file written and a bag opened per input).
+// Findings, fixed, their inputs kept in ros/tests/fuzz_regressions/ (read by
+// RosBagApi.LengthsPastTheFileAreRefusedBeforeRosbagReadsThem): rosbag::Bag::open
+// trusted a record's header length and allocated it (1.16 GB from a 9 KB input),
+// read a header at an index_pos inside another record (2.3 GB), and
+// ros::Header::parse read past a connection header whose field ran past it; the
+// deserializer's StreamOverrunException (a message shorter than its type) escaped
+// as an uncaught exception. read_bag_records now checks every length and position
+// first (tubewatch_ros/bag_structure.hpp) and turns every ros::Exception into an
+// InputError naming the topic and the message. The target is slow (about 300
+// executions a second: a file written and a bag opened per input).
 #include <unistd.h>
 
 #include <cstddef>

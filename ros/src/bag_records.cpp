@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <system_error>
 
@@ -110,9 +111,13 @@ BagFlightRecords read_bag_records(const std::string& path, const BagTopics& tp) 
   rosbag::Bag bag;
   try {
     bag.open(path, rosbag::bagmode::Read);
-  } catch (const rosbag::BagException& e) {
+  } catch (const ros::Exception& e) {  // rosbag's BagException and the deserializer's
     throw InputError({path, 0, ""}, std::string("cannot read the bag: ") + e.what());
   }
+  // The message being read when rosbag or the deserializer throws (its topic and
+  // its number on that topic), for the error.
+  std::string at_topic;
+  std::size_t at_index = 0;
   try {
     std::string pose_topic = tp.pose;
     {
@@ -146,8 +151,11 @@ BagFlightRecords read_bag_records(const std::string& path, const BagTopics& tp) 
                                           tp.truth, tp.time_origin};
     rosbag::View view(bag, rosbag::TopicQuery(wanted));
     std::size_t n_pose = 0, n_cmd = 0, n_wp = 0, n_idx = 0, n_truth = 0, n_origin = 0;
+    std::map<std::string, std::size_t> per_topic;
     for (const rosbag::MessageInstance& m : view) {
       const std::string& topic = m.getTopic();
+      at_topic = topic;
+      at_index = ++per_topic[topic];
       const std::int64_t bag_ns = to_ns(m.getTime());
       if (topic == pose_topic || topic == tp.truth) {
         const bool is_pose = topic == pose_topic;
@@ -185,8 +193,10 @@ BagFlightRecords read_bag_records(const std::string& path, const BagTopics& tp) 
         rec.time_origin_s = static_cast<std::int64_t>(msg->data.sec);
       }
     }
-  } catch (const rosbag::BagException& e) {
-    throw InputError({path, 0, ""}, std::string("cannot read the bag: ") + e.what());
+  } catch (const ros::Exception& e) {
+    // StreamOverrunException (a message shorter than its type) and BagException
+    // (a record rosbag cannot parse) both derive from ros::Exception.
+    throw InputError({path, at_index, at_topic}, std::string("cannot read the bag: ") + e.what());
   }
   bag.close();
   return rec;

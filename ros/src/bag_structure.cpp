@@ -1,10 +1,12 @@
 // The length fields of a ROS bag checked against the file (bag_structure.hpp).
-// Plain C++: no ROS header is needed to walk the records.
+// Plain C++ (compiled as C++17 with the io half): no ROS header is needed to walk the records.
 #include "tubewatch_ros/bag_structure.hpp"
 
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <set>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -32,6 +34,17 @@ class Walker {
       fail(0, "not a ROS bag of format 2.0 (the file does not start with '#ROSBAG V2.0')");
     }
     walk(kMagicBytes, size_, /*top=*/true);
+    // rosbag seeks to these positions and reads a record there: each must be
+    // where a record starts (else it reads a length out of another record's bytes).
+    if (index_pos_ != 0 && record_starts_.count(index_pos_) == 0) {
+      fail(index_pos_at_, "index_pos " + std::to_string(index_pos_) + " is not where a record starts");
+    }
+    for (const auto& [at, pos] : chunk_positions_) {
+      const auto r = record_starts_.find(pos);
+      if (r == record_starts_.end() || r->second != 0x05) {
+        fail(at, "chunk_pos " + std::to_string(pos) + " is not where a chunk record starts");
+      }
+    }
   }
 
  private:
@@ -76,10 +89,24 @@ class Walker {
       const auto op = fields.find("op");
       if (op == fields.end() || op->second.size() != 1) fail(at, "a record without a one-byte 'op' field");
       const int code = static_cast<unsigned char>(op->second[0]);
+      if (top) {
+        record_starts_[at] = code;
+      } else {
+        chunk_.inner_starts.insert(at - begin);
+      }
       if (code == 0x03 && top) check_bag_header(at, fields);
       if (code == 0x05) {
         if (!top) fail(at, "a chunk inside a chunk");
         check_chunk(at, fields, data_at, data_len);
+      }
+      if (code == 0x04 && top) check_index(at, fields, data_at, data_len);
+      // A connection record's data is a connection header, fields like a
+      // record header's (ros::Header::parse reads them).
+      if (code == 0x07) read_header(data_at, data_len);
+      if (code == 0x06 && top) {
+        const auto cp = fields.find("chunk_pos");
+        if (cp == fields.end() || cp->second.size() != 8) fail(at, "a chunk info record without an 8-byte chunk_pos");
+        chunk_positions_.emplace_back(at, le(cp->second));
       }
       at = data_at + data_len;
     }
@@ -118,6 +145,28 @@ class Walker {
       fail(at, "index_pos " + std::to_string(index_pos) + " is outside the file (" + std::to_string(size_) +
                    " bytes)");
     }
+    index_pos_ = index_pos;
+    index_pos_at_ = at;
+  }
+
+  // An index data record (version 1: count entries of a time and an offset into
+  // the chunk before it): rosbag reads a message record at each offset.
+  void check_index(std::uint64_t at, const std::map<std::string, std::string>& f, std::uint64_t data_at,
+                   std::uint64_t data_len) {
+    const auto ver = f.find("ver");
+    const auto count = f.find("count");
+    if (ver == f.end() || ver->second.size() != 4 || le(ver->second) != 1 || count == f.end() ||
+        count->second.size() != 4) {
+      fail(at, "an index data record without version 1 or a 4-byte count");
+    }
+    const std::uint64_t n = le(count->second);
+    if (n * 12 != data_len) fail(at, "index data of " + std::to_string(n) + " entries in " + std::to_string(data_len) + " bytes");
+    if (!chunk_.seen) fail(at, "index data before any chunk");
+    for (std::uint64_t e = 0; e < n; ++e) {
+      const std::uint64_t offset = u32_at(data_at + 12 * e + 8);
+      const bool ok = chunk_.compressed ? offset < chunk_.size : chunk_.inner_starts.count(offset) > 0;
+      if (!ok) fail(data_at + 12 * e + 8, "index offset " + std::to_string(offset) + " is not a record of its chunk");
+    }
   }
 
   void check_chunk(std::uint64_t at, const std::map<std::string, std::string>& f, std::uint64_t data_at,
@@ -126,6 +175,10 @@ class Walker {
     const auto s = f.find("size");
     if (c == f.end() || s == f.end() || s->second.size() != 4) fail(at, "a chunk without compression or a 4-byte size");
     const std::uint64_t size = le(s->second);
+    chunk_ = Chunk{};
+    chunk_.seen = true;
+    chunk_.compressed = c->second != "none";
+    chunk_.size = size;
     if (c->second == "none") {
       if (size != data_len) {
         fail(at, "uncompressed chunk of size " + std::to_string(size) + " holds " + std::to_string(data_len) +
@@ -138,9 +191,21 @@ class Walker {
     }
   }
 
+  // The last chunk walked: where its records start (uncompressed), for the
+  // index data records after it.
+  struct Chunk {
+    bool seen = false, compressed = false;
+    std::uint64_t size = 0;
+    std::set<std::uint64_t> inner_starts;
+  };
+
   std::string path_;
   std::ifstream in_;
   std::uint64_t size_ = 0;
+  std::map<std::uint64_t, int> record_starts_;  // top-level records: offset -> op
+  std::uint64_t index_pos_ = 0, index_pos_at_ = 0;
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> chunk_positions_;  // (chunk info record, chunk_pos)
+  Chunk chunk_;
 };
 
 }  // namespace

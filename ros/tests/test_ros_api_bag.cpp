@@ -205,6 +205,19 @@ void put_u32(std::string& b, std::size_t at, std::uint32_t v) {
 // finding (a record header length of 3 GB in a 9 KB file, which made rosbag
 // allocate it) and lengths patched past the file are InputErrors naming the byte,
 // and read_bag_records stops there before rosbag allocates anything.
+TEST(RosBagApi, AMessageShorterThanItsTypeNamesTheTopicAndTheMessage) {
+  const std::string path = std::string(TUBEWATCH_ROS_TEST_DIR) + "/fuzz_regressions/rosbag-crash-message-shorter-than-its-type.bag";
+  EXPECT_EQ(structure_error(path), "");  // the lengths hold; the message's bytes do not
+  try {
+    read_bag_records(path, BagTopics{});
+    FAIL() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().field, "/tubewatch/waypoint");
+    EXPECT_EQ(e.where().line, 3u);
+    EXPECT_NE(e.message().find("Buffer Overrun"), std::string::npos) << e.message();
+  }
+}
+
 TEST(RosBagApi, LengthsPastTheFileAreRefusedBeforeRosbagReadsThem) {
   for (const auto compression : {rosbag::compression::Uncompressed, rosbag::compression::BZ2}) {
     const std::string path = temp_bag(compression == rosbag::compression::BZ2 ? "valid-bz2.bag" : "valid.bag");
@@ -237,6 +250,24 @@ TEST(RosBagApi, LengthsPastTheFileAreRefusedBeforeRosbagReadsThem) {
   const std::string found = std::string(TUBEWATCH_ROS_TEST_DIR) + "/fuzz_regressions/rosbag-oom-record-header-length.bag";
   EXPECT_EQ(structure_error(found), "byte 4117: record header length 3095245507 runs past the file (5154 bytes left)");
   EXPECT_THROW(read_bag_records(found, BagTopics{}), InputError);
+  // The second finding: an index_pos into the middle of a connection record
+  // (rosbag read a length there and allocated 2.3 GB).
+  const std::string inside = std::string(TUBEWATCH_ROS_TEST_DIR) + "/fuzz_regressions/rosbag-oom-index-pos-inside-a-record.bag";
+  EXPECT_EQ(structure_error(inside), "byte 13: index_pos 11765 is not where a record starts");
+  EXPECT_THROW(read_bag_records(inside, BagTopics{}), InputError);
+  // The third: a connection header whose field runs past it (ros::Header::parse
+  // read past its buffer).
+  const std::string field = std::string(TUBEWATCH_ROS_TEST_DIR) + "/fuzz_regressions/rosbag-asan-connection-header-field-length.bag";
+  EXPECT_EQ(structure_error(field), "byte 13499: header field length 24884 runs past its header (625 bytes left)");
+  EXPECT_THROW(read_bag_records(field, BagTopics{}), InputError);
+  // Every input the fuzzer found (fuzz/fuzz_rosbag.cpp), these and any later one:
+  // an InputError, nothing else.
+  std::size_t kept = 0;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(TUBEWATCH_ROS_TEST_DIR) + "/fuzz_regressions")) {
+    ++kept;
+    EXPECT_THROW(read_bag_records(e.path().string(), BagTopics{}), InputError) << e.path();
+  }
+  EXPECT_GE(kept, 4u);
 
   const std::string text = temp_bag("text.bag");
   write_bytes(text, "x,y,z\n1,2,3\n");

@@ -5,6 +5,7 @@
 // are a function of the seed.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
 
 #include "support/shared_data.hpp"
@@ -31,15 +32,19 @@ MonitorSettings closed_loop() {
   return s;
 }
 
+Scene paper_scene() { return load_scene(kSource + "/examples/scenes/u2is-paper.yaml"); }
+
+// A real flight without its take-off climb (its first second).
+FlightLog flight(const std::filesystem::path& path) { return drop_first_seconds(read_flight_log(path), 1.0); }
+
 // data1.txt is held out (the model was identified on command.txt only).
 TEST(SampledTube, FlightsOfTheModelStayInsideTheTubesOfAHeldOutFlight) {
   TW_REQUIRE_SHARED(path, "data/tello-u2is/data1.txt");
-  const FlightLog log = drop_first_seconds(read_flight_log(path), 1.0);
-  const Scene scene = load_scene(kSource + "/examples/scenes/u2is-paper.yaml");
+  const FlightLog log = flight(path);
   const UncertainModel m = drone();
   const MonitorSettings st = closed_loop();
   for (const double h : {1.0, 3.0}) {
-    const HorizonResult r = monitor_horizon(log, scene, m, st, h);
+    const HorizonResult r = monitor_horizon(log, paper_scene(), m, st, h);
     const TubeTightness t = measure_tightness(log, m, st, r.tubes, {24, 7});
     EXPECT_GT(t.tubes, 5u) << h;
     EXPECT_GT(t.checked, 3000u) << h;
@@ -54,21 +59,19 @@ TEST(SampledTube, FlightsOfTheModelStayInsideTheTubesOfAHeldOutFlight) {
 // A drone 40 % faster than the model says leaves the model's tubes: the check can fail.
 TEST(SampledTube, AFasterDroneThanTheModelEscapesTheTubes) {
   TW_REQUIRE_SHARED(path, "data/tello-u2is/command.txt");
-  const FlightLog log = drop_first_seconds(read_flight_log(path), 1.0);
-  const Scene scene = load_scene(kSource + "/examples/scenes/u2is-paper.yaml");
+  const FlightLog log = flight(path);
   const UncertainModel m = drone();
-  const MonitorSettings st = closed_loop();
-  const HorizonResult r = monitor_horizon(log, scene, m, st, 3.0);
+  const HorizonResult r = monitor_horizon(log, paper_scene(), m, closed_loop(), 3.0);
   UncertainModel fast = m;
   LagVelocityModel& l = std::get<LagVelocityModel>(fast.dynamics);
   for (Interval& k : l.k) k = Interval(k.ub() * 1.4, k.ub() * 1.5);
-  const TubeTightness t = measure_tightness(log, fast, st, r.tubes, {16, 3});
+  const TubeTightness t = measure_tightness(log, fast, closed_loop(), r.tubes, {16, 3});
   EXPECT_GT(t.escapes, 0u);
 }
 
 TEST(SampledTube, TheSameSeedGivesTheSameFigures) {
   TW_REQUIRE_SHARED(path, "data/tello-u2is/command.txt");
-  const FlightLog log = drop_first_seconds(read_flight_log(path), 1.0);
+  const FlightLog log = flight(path);
   const UncertainModel m = drone();
   const MonitorSettings st = closed_loop();
   const SampledTube a = sample_closed_loop_tube(log, m, st, 500, 600, 8, 11);
@@ -88,7 +91,7 @@ TEST(SampledTube, TheSameSeedGivesTheSameFigures) {
 
 TEST(SampledTube, RefusesWhatItCannotSample) {
   TW_REQUIRE_SHARED(path, "data/tello-u2is/command.txt");
-  const FlightLog log = drop_first_seconds(read_flight_log(path), 1.0);
+  const FlightLog log = flight(path);
   MonitorSettings st = closed_loop();
   EXPECT_THROW(sample_closed_loop_tube(log, model_by_name("paper"), st, 500, 600, 8, 1), SettingError);
   EXPECT_THROW(sample_closed_loop_tube(log, drone(), st, 500, 600, 0, 1), SettingError);

@@ -9,12 +9,16 @@
 //
 // The format (http://wiki.ros.org/Bags/Format/2.0): the line "#ROSBAG V2.0\n",
 // then records, each a little-endian uint32 header length, the header (fields,
-// each a uint32 length and "name=value"), a uint32 data length and the data. A
+// each a uint32 length and "name=value"), a uint32 data length and the data (for
+// a connection record, op 0x07, a connection header: fields again). A
 // chunk record (op 0x05) holds records itself: uncompressed ("none"), they are
 // walked the same way inside its data; compressed (bz2, lz4), its declared
 // uncompressed size (the field `size`, what rosbag allocates to decompress into)
-// must be at most kMaxChunkBytes. The bag header record's index_pos must point
-// inside the file.
+// must be at most kMaxChunkBytes. rosbag seeks to positions read from the file
+// and reads a record there: the bag header's index_pos and each chunk info's
+// chunk_pos must be where a record starts (a chunk for chunk_pos), and each index
+// data entry's offset where a record of its chunk starts (compressed: inside the
+// declared size).
 //
 // What it does not prove: that the records mean anything (rosbag still parses
 // them, and its exceptions become InputErrors in read_bag_records); the inside
@@ -34,8 +38,8 @@ inline constexpr std::uint64_t kMaxChunkBytes = 64ull << 20;
 /// not fit: a header or data length past the end of the file (or of the chunk
 /// that holds it), a header field past its header, a compressed chunk declaring
 /// more than kMaxChunkBytes, an uncompressed chunk whose size is not its data
-/// length, an index position outside the file, or a file that is not a bag of
-/// version 2.0. Reads the file once, holding one header at a time.
+/// length, a position (index_pos, chunk_pos, an index offset) that is not where a
+/// record starts, or a file that is not a bag of version 2.0. Reads the file once, holding one header at a time.
 void check_bag_structure(const std::string& path);
 
 }  // namespace tubewatch::rosbridge
