@@ -18,6 +18,7 @@
 
 #include "tubewatch/planning/path_postprocess.hpp"
 #include "tubewatch/planning/planner.hpp"
+#include "tubewatch/planning/grid_point_index.hpp"
 #include "tubewatch/planning/point_index.hpp"
 #include "tubewatch/planning/rrt_star.hpp"
 #include "tubewatch/scene/default_scene.hpp"
@@ -158,6 +159,31 @@ void BM_PointIndex(benchmark::State& state) {
 BENCHMARK(BM_PointIndex)
     ->ArgsProduct({{1, 32, 128, 512, 1 << 30}, {1000, 5000, 20000}})
     ->Unit(benchmark::kMillisecond);
+
+// The same mix on GridPointIndex (grid_point_index.hpp), the planners' index, with
+// cells of 0.5 m (the step) over the same box: to compare with BM_PointIndex/128.
+void BM_GridPointIndex(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> ux(0, 10), uz(0, 3);
+  std::vector<Vec3> qs(n);
+  for (Vec3& q : qs) q = {ux(rng), ux(rng), uz(rng)};
+  std::vector<std::pair<std::size_t, double>> near;
+  for (auto _ : state) {
+    GridPointIndex index({{0, 0, 0}, {10, 10, 3}}, 0.5, n + 1);
+    index.add({5, 5, 1.5});
+    std::size_t sink = 0;
+    for (const Vec3& q : qs) {
+      sink += index.nearest(q);
+      index.within(q, 0.5, near);
+      sink += near.size();
+      index.add(q);
+    }
+    benchmark::DoNotOptimize(sink);
+  }
+  state.SetLabel("grid, 0.5 m cells");
+}
+BENCHMARK(BM_GridPointIndex)->Arg(1000)->Arg(5000)->Arg(20000)->Unit(benchmark::kMillisecond);
 
 #ifdef TUBEWATCH_HAVE_OMPL
 namespace ob = ompl::base;

@@ -9,7 +9,7 @@
 
 #include "tubewatch/core/error.hpp"
 #include "tubewatch/planning/path_postprocess.hpp"
-#include "tubewatch/planning/point_index.hpp"
+#include "tubewatch/planning/grid_point_index.hpp"
 
 namespace tubewatch::detail {
 namespace {
@@ -118,7 +118,13 @@ PlanResult grow_tree(const CollisionChecker& checker, Vec3 start, Vec3 goal,
   double gamma_cost = kInf;  // the solution cost gamma was last computed for
   // At most one vertex per iteration; reserve up to 2^16 (storage grows beyond).
   const std::size_t cap = std::min<std::size_t>(s.max_iterations + 1, std::size_t{1} << 16);
-  PointIndex index(cap);
+  // Cells of the side of the radius the tree will query once it holds `cap`
+  // vertices (never above the step): the radius only shrinks as the tree grows,
+  // so a query scans the 3^3 cells around it at the end and a few more before,
+  // when the cells hold fewer points (grid_point_index.hpp; a cell of the step
+  // in a small arena held ~80 points a cell at 20k vertices).
+  const double cap_n = static_cast<double>(cap + 1);
+  GridPointIndex index(checker.arena(), std::min(s.step, gamma * std::cbrt(std::log(cap_n) / cap_n)), cap);
   std::vector<int> parent;
   std::vector<double> cost, edge_len;
   // Children as intrusive singly linked lists (first child, next sibling): no

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "tubewatch/core/error.hpp"
+#include "tubewatch/planning/grid_point_index.hpp"
 #include "tubewatch/planning/path_postprocess.hpp"
 #include "tubewatch/planning/planner.hpp"
 #include "tubewatch/planning/point_index.hpp"
@@ -272,6 +273,62 @@ TEST(PointIndex, NearestAndRadiusMatchBruteForce) {
   EXPECT_EQ(index.size(), 3000u);
   }
   EXPECT_THROW(PointIndex(16, 0), SettingError);
+}
+
+// The planners' grid (grid_point_index.hpp) against brute force: points inside
+// and outside its box, uniform and clustered (the informed sampling's
+// ellipsoid), queries anywhere, radii below, at and above the cell, every
+// linear batch; the nearest distance exactly the brute-force one and the
+// radius sets identical.
+TEST(GridPointIndex, NearestAndRadiusMatchBruteForce) {
+  const AlignedBox box{{0, 0, 0}, {4, 3, 1}};
+  for (const std::size_t batch : {std::size_t{1}, std::size_t{7}, GridPointIndex::kDefaultLinearBatch}) {
+    for (const double cell : {0.07, 0.5, 10.0}) {
+      SCOPED_TRACE("batch " + std::to_string(batch) + " cell " + std::to_string(cell));
+      std::mt19937_64 rng(9);
+      std::uniform_real_distribution<double> u(-0.5, 1.5);
+      std::normal_distribution<double> g(0.0, 0.05);
+      GridPointIndex index(box, cell, 16, batch);
+      std::vector<Vec3> pts;
+      std::vector<std::pair<std::size_t, double>> found;
+      for (int k = 0; k < 2500; ++k) {
+        // A third of the points in a tight cluster, the rest over a box 2x the grid's.
+        const Vec3 p = k % 3 == 0 ? Vec3{1.3 + g(rng), 2.1 + g(rng), 0.4 + g(rng)}
+                                  : Vec3{4 * u(rng), 3 * u(rng), u(rng)};
+        EXPECT_EQ(index.add(p), pts.size());
+        pts.push_back(p);
+        if (k % 23 != 0) continue;
+        const Vec3 q{4 * u(rng), 3 * u(rng), u(rng)};
+        double best = 1e300;
+        for (const Vec3& x : pts) best = std::min(best, dot(x - q, x - q));
+        const Vec3 n = index.point(index.nearest(q));
+        EXPECT_EQ(dot(n - q, n - q), best);
+        for (const double r : {0.03, cell, 0.8}) {
+          index.within(q, r, found);
+          std::vector<std::size_t> got, want;
+          for (const auto& f : found) {
+            got.push_back(f.first);
+            EXPECT_EQ(f.second, dot(pts[f.first] - q, pts[f.first] - q));
+          }
+          for (std::size_t i = 0; i < pts.size(); ++i) {
+            if (dot(pts[i] - q, pts[i] - q) < r * r) want.push_back(i);
+          }
+          std::sort(got.begin(), got.end());
+          EXPECT_EQ(got, want) << "r " << r;
+        }
+      }
+      EXPECT_EQ(index.size(), 2500u);
+    }
+  }
+  EXPECT_THROW(GridPointIndex(box, 0.0), SettingError);
+  EXPECT_THROW(GridPointIndex(box, 0.5, 0, 0), SettingError);
+  EXPECT_THROW(GridPointIndex(AlignedBox{{0, 0, 0}, {-1, 1, 1}}, 0.5), SettingError);
+  // A huge box with tiny cells: the cells are made larger, the answers stay exact.
+  GridPointIndex big({{-1e4, -1e4, -1e4}, {1e4, 1e4, 1e4}}, 1e-3, 0, 1);
+  big.add({1, 2, 3});
+  big.add({-5000, 0, 0});
+  EXPECT_EQ(big.nearest({0, 0, 0}), 0u);
+  EXPECT_EQ(big.nearest({-4000, 0, 0}), 1u);
 }
 
 TEST(RrtStar, PathsKeepTheArenaMarginFromEveryFace) {
