@@ -38,6 +38,7 @@
 #endif
 
 #include <chrono>
+#include <limits>
 #include <ctime>
 
 namespace {
@@ -128,6 +129,33 @@ void BM_Rrt(benchmark::State& state) {
   state.SetLabel(world_name(static_cast<int>(state.range(0))));
 }
 BENCHMARK(BM_Rrt)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// RRT* and string pulling (tighten_path) on the wall-gap world against its
+// optimum, 19.53 m (../shared/anchors/ompl/README.md): seeds 1..5, the median
+// cost, the worst ratio to the optimum and the median time of plan + tighten
+// (issue 17: within 2 % in at most 0.1 s of one core).
+void BM_RrtStarTightened(benchmark::State& state) {
+  const Scene scene = wall_gap_scene();
+  const CollisionChecker checker = make_collision_checker(scene);
+  const auto iterations = static_cast<std::size_t>(state.range(0));
+  std::vector<double> costs, times;
+  for (auto _ : state) {
+    costs.clear();
+    times.clear();
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const PlanResult r = RrtStar().plan(checker, scene.start, scene.goal, comparison_settings(iterations, seed));
+      const std::vector<Vec3> p = r.success ? tighten_path(r.path, checker) : std::vector<Vec3>{};
+      times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      costs.push_back(r.success ? path_length(p) : std::numeric_limits<double>::infinity());
+    }
+  }
+  state.counters["cost_m"] = median(costs);
+  state.counters["worst_to_optimum"] = *std::max_element(costs.begin(), costs.end()) / 19.53;
+  state.counters["time_ms"] = 1e3 * median(times);
+  state.SetLabel("wall-gap, seeds 1..5, medians");
+}
+BENCHMARK(BM_RrtStarTightened)->Arg(5000)->Arg(10000)->Arg(20000)->Unit(benchmark::kMillisecond);
 
 // The crossover of PointIndex's linear batch (point_index.hpp): n rounds of the
 // planners' mix (one nearest query, one radius query of 0.5 m, one insertion)

@@ -1,4 +1,5 @@
 // `tubewatch plan`: plan a path in a scene with RRT or RRT* and write it as CSV.
+#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -27,6 +28,7 @@ struct PlanOptions {
   std::optional<double> time_budget;
   double max_segment = 0.0;
   bool shortcut = false;
+  bool tighten = false;
   std::string out;
   std::string path;
   std::string tree;
@@ -66,7 +68,13 @@ void run_plan(const PlanOptions& o) {
                              std::to_string(r.vertices) + " vertices); try more --iterations or a larger --step");
   }
   std::vector<Vec3> path = r.path;
-  if (o.shortcut) path = shortcut_path(path, make_collision_checker(scene));
+  const auto post_t0 = std::chrono::steady_clock::now();
+  if (o.tighten) {
+    path = tighten_path(path, make_collision_checker(scene));
+  } else if (o.shortcut) {
+    path = shortcut_path(path, make_collision_checker(scene));
+  }
+  const double post_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - post_t0).count();
   if (o.max_segment > 0) path = subdivide_path(path, o.max_segment);
   std::optional<FlightCertificate> cert;
   CertificateSettings cs;
@@ -95,6 +103,7 @@ void run_plan(const PlanOptions& o) {
     j["cost_m"] = path_length(path);
     j["tree_cost_m"] = r.cost;
     j["time_s"] = r.time_s;
+    j["postprocess_time_s"] = post_s;
     j["waypoints"] = path.size();
     j["out"] = o.out;
     if (cert) {
@@ -137,6 +146,9 @@ const Registration register_plan{{20, "plan", "Plan a collision-free path with R
                                          "Add way points so that no segment is longer (m; 0.25 like the authors)")
                               ->check(CLI::NonNegativeNumber);
                           sub.add_flag("--shortcut", o->shortcut, "Shortcut the path (keeps it collision-free)");
+                          sub.add_flag("--tighten", o->tighten,
+                                       "Pull the path taut around the obstacles (shortcuts, then moves way points; "
+                                       "keeps it collision-free; path_postprocess.hpp)");
                           sub.add_option("--out", o->out, "Path CSV to write (x,y,z)")->required();
                           sub.add_option("--path", o->path,
                                          "Take this path (x,y,z CSV) instead of planning one (with --certify: "

@@ -1,5 +1,6 @@
 #include "tubewatch/planning/path_postprocess.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "tubewatch/core/error.hpp"
@@ -48,6 +49,58 @@ std::vector<Vec3> shortcut_path(const std::vector<Vec3>& path, const CollisionCh
     i = j;
   }
   return out;
+}
+
+std::vector<Vec3> tighten_path(const std::vector<Vec3>& path, const CollisionChecker& checker, int max_rounds) {
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    if (!checker.is_free(path[i - 1], path[i])) return path;
+  }
+  std::vector<Vec3> p = shortcut_path(path, checker);
+  if (p.size() < 3) return p;
+  // Each segment halved: a corner the path wraps may need a way point of its own.
+  {
+    std::vector<Vec3> q{p.front()};
+    for (std::size_t i = 1; i < p.size(); ++i) {
+      q.push_back(p[i - 1] + (p[i] - p[i - 1]) * 0.5);
+      q.push_back(p[i]);
+    }
+    p = std::move(q);
+  }
+  for (int round = 0; round < max_rounds; ++round) {
+    const double before = path_length(p);
+    for (std::size_t i = 1; i + 1 < p.size(); ++i) {
+      const Vec3 a = p[i - 1], b = p[i + 1], x = p[i];  // x: the way point before this round's moves
+      // The closest point of [a, b] to x: the shortest place for x given its
+      // neighbours is on that segment.
+      const Vec3 ab = b - a;
+      const double len2 = dot(ab, ab);
+      const double t = len2 > 0 ? std::clamp(dot(x - a, ab) / len2, 0.0, 1.0) : 0.0;
+      const Vec3 target = a + ab * t;
+      // Moves towards the target, whole, then along each axis alone: a way point
+      // held at an edge of a box (axis-aligned) slides along that edge.
+      for (int dir = 0; dir < 4; ++dir) {
+        const Vec3 cur = p[i];
+        Vec3 step = target - cur;
+        if (dir > 0) {
+          const double along = step[dir - 1];
+          step = {};
+          step[dir - 1] = along;
+        }
+        if (step == Vec3{}) continue;
+        const double old_len = distance(a, cur) + distance(cur, b);
+        double f = 1.0;
+        for (int k = 0; k < 20; ++k, f *= 0.5) {
+          const Vec3 y = cur + step * f;
+          if (distance(a, y) + distance(y, b) < old_len && checker.is_free(a, y) && checker.is_free(y, b)) {
+            p[i] = y;
+            break;
+          }
+        }
+      }
+    }
+    if (!(before - path_length(p) >= 1e-9)) break;
+  }
+  return shortcut_path(p, checker);
 }
 
 }  // namespace tubewatch

@@ -62,6 +62,36 @@ TEST(ShortcutPath, FreeAndNeverIncreasesLength) {
   EXPECT_EQ(shortcut_path(bad, c), bad);
 }
 
+// String pulling: free, never longer than the shortcut path, the ends kept; on
+// the wall-gap world an RRT* path of 10k iterations comes within 2 % of the
+// optimum, 19.53 m (a visibility-graph search over the inflated boxes,
+// ../shared/anchors/ompl/README.md), for seeds 1..5 (19.59-19.89 m when written).
+TEST(TightenPath, FreeShorterAndNearTheOptimumOnTheWallGapWorld) {
+  const Scene s = wall_gap_scene();
+  const CollisionChecker c = make_collision_checker(s);
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    PlannerSettings st;
+    st.max_iterations = 10000;
+    st.step = 0.5;
+    st.goal_bias = 0.05;
+    st.seed = seed;
+    const PlanResult r = RrtStar().plan(s, st);
+    ASSERT_TRUE(r.success);
+    const std::vector<Vec3> out = tighten_path(r.path, c);
+    EXPECT_EQ(out.front(), r.path.front());
+    EXPECT_EQ(out.back(), r.path.back());
+    EXPECT_LE(path_length(out), path_length(shortcut_path(r.path, c)));
+    for (std::size_t i = 1; i < out.size(); ++i) EXPECT_TRUE(c.is_free(out[i - 1], out[i]));
+    EXPECT_LT(path_length(out), 19.53 * 1.02) << "seed " << seed;
+    EXPECT_GT(path_length(out), 19.53 * 0.999) << "seed " << seed;  // never below the optimum
+  }
+  // A path through an obstacle is left alone; a free straight line is two points.
+  const std::vector<Vec3> bad{{1, 1, 1}, {5, 1, 1}, {9, 9, 1}};
+  EXPECT_EQ(tighten_path(bad, c), bad);
+  const std::vector<Vec3> line{{1, 1, 1}, {1.5, 1.2, 1}, {2, 1, 1}};
+  EXPECT_EQ(tighten_path(line, c), (std::vector<Vec3>{{1, 1, 1}, {2, 1, 1}}));
+}
+
 TEST(PathCsv, RoundTripIsExact) {
   std::mt19937_64 rng(8);
   std::uniform_real_distribution<double> u(-5, 5);

@@ -25,4 +25,18 @@ std::vector<Vec3> subdivide_path(const std::vector<Vec3>& path, double max_segme
 /// are not all free is returned unchanged.
 std::vector<Vec3> shortcut_path(const std::vector<Vec3>& path, const CollisionChecker& checker);
 
+/// String pulling: the path pulled taut around the obstacles it passes. Rounds of
+/// (1) shortcut_path, then (2) each interior way point moved towards the closest
+/// point of the segment joining its neighbours (the move halved, up to 20 times,
+/// until both its segments are free) when that shortens the path. Stops after
+/// `max_rounds` rounds or when a round shortens it by less than 1e-9 m. Keeps
+/// the first and last points; every segment is free for `checker` (exact
+/// checks); the length never increases (each move is kept only when it
+/// shortens). An RRT* path around box corners converges to the locally shortest
+/// path through the same corridors (the optimum of its homotopy class, up to the
+/// stopping rule). Deterministic. A path whose own segments are not all free is
+/// returned unchanged.
+std::vector<Vec3> tighten_path(const std::vector<Vec3>& path, const CollisionChecker& checker,
+                               int max_rounds = 200);
+
 }  // namespace tubewatch

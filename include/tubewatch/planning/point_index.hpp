@@ -1,5 +1,8 @@
 #pragma once
-// PointIndex: the tree's vertices for nearest and radius queries. The bulk is
+// PointIndex: points for nearest and radius queries in any space (no bounds
+// needed). The planners use GridPointIndex (grid_point_index.hpp), twice as fast
+// in their bounded arena; this one stays as the library baseline it is measured
+// against (BM_PointIndex beside BM_GridPointIndex). The bulk is
 // an incremental k-d tree (nanoflann's KDTreeSingleIndexDynamicAdaptor: a
 // logarithmic family of static trees of sizes 2^k, so an insertion costs
 // amortised O(log^2 n) and a query O(log^2 n)); the newest points, at most

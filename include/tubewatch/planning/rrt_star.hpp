@@ -11,8 +11,9 @@
 // path_reconnect_period): a goal drawn again once it is a vertex re-chooses the
 // goal vertex's parent among its neighbours, and every 100 iterations each
 // vertex of the best path does the same. Optional informed sampling once a
-// solution exists (PlannerSettings). Nearest and radius queries: PointIndex
-// (a k-d tree for the bulk, a linear scan of at most 128 newest points).
+// solution exists (PlannerSettings). Nearest and radius queries: GridPointIndex
+// (a uniform grid over the arena, cells of the final radius; a linear scan while
+// the tree has at most 128 vertices).
 #include "tubewatch/planning/planner.hpp"
 
 namespace tubewatch {
