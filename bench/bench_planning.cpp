@@ -32,12 +32,15 @@
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/base/terminationconditions/IterationTerminationCondition.h>
 #include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
+#include <ompl/geometric/planners/rrt/InformedRRTstar.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 #endif
 
 #include <chrono>
+#include <functional>
 #include <limits>
 #include <ctime>
 
@@ -157,21 +160,17 @@ void BM_RrtStarTightened(benchmark::State& state) {
 }
 BENCHMARK(BM_RrtStarTightened)->Arg(5000)->Arg(10000)->Arg(20000)->Unit(benchmark::kMillisecond);
 
-// The crossover of PointIndex's linear batch (point_index.hpp): n rounds of the
-// planners' mix (one nearest query, one radius query of 0.5 m, one insertion)
-// with uniform points in the wall-gap world's 10 x 10 x 3 m box, for linear
-// batches of 1 (every point in nanoflann's dynamic k-d tree at once), 32, 128,
-// 512 and "all" (a pure linear scan, which loses at scale).
-void BM_PointIndex(benchmark::State& state) {
-  const auto batch = static_cast<std::size_t>(state.range(0));
-  const auto n = static_cast<std::size_t>(state.range(1));
+// n uniform points in the wall-gap world's box, each after one nearest query
+// and one radius query of 0.5 m at it: the planners' mix on any index.
+template <class Index>
+void run_index_mix(benchmark::State& state, std::size_t n, const std::function<Index()>& make) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> ux(0, 10), uz(0, 3);
   std::vector<Vec3> qs(n);
   for (Vec3& q : qs) q = {ux(rng), ux(rng), uz(rng)};
   std::vector<std::pair<std::size_t, double>> near;
   for (auto _ : state) {
-    PointIndex index(n + 1, batch);
+    Index index = make();
     index.add({5, 5, 1.5});
     std::size_t sink = 0;
     for (const Vec3& q : qs) {
@@ -182,6 +181,17 @@ void BM_PointIndex(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(sink);
   }
+}
+
+// The crossover of PointIndex's linear batch (point_index.hpp): n rounds of the
+// planners' mix (one nearest query, one radius query of 0.5 m, one insertion)
+// with uniform points in the wall-gap world's 10 x 10 x 3 m box, for linear
+// batches of 1 (every point in nanoflann's dynamic k-d tree at once), 32, 128,
+// 512 and "all" (a pure linear scan, which loses at scale).
+void BM_PointIndex(benchmark::State& state) {
+  const auto batch = static_cast<std::size_t>(state.range(0));
+  const auto n = static_cast<std::size_t>(state.range(1));
+  run_index_mix<PointIndex>(state, n, [&] { return PointIndex(n + 1, batch); });
   state.SetLabel(batch >= n ? "linear scan only" : "linear batch " + std::to_string(batch));
 }
 BENCHMARK(BM_PointIndex)
@@ -192,23 +202,7 @@ BENCHMARK(BM_PointIndex)
 // cells of 0.5 m (the step) over the same box: to compare with BM_PointIndex/128.
 void BM_GridPointIndex(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> ux(0, 10), uz(0, 3);
-  std::vector<Vec3> qs(n);
-  for (Vec3& q : qs) q = {ux(rng), ux(rng), uz(rng)};
-  std::vector<std::pair<std::size_t, double>> near;
-  for (auto _ : state) {
-    GridPointIndex index({{0, 0, 0}, {10, 10, 3}}, 0.5, n + 1);
-    index.add({5, 5, 1.5});
-    std::size_t sink = 0;
-    for (const Vec3& q : qs) {
-      sink += index.nearest(q);
-      index.within(q, 0.5, near);
-      sink += near.size();
-      index.add(q);
-    }
-    benchmark::DoNotOptimize(sink);
-  }
+  run_index_mix<GridPointIndex>(state, n, [&] { return GridPointIndex({{0, 0, 0}, {10, 10, 3}}, 0.5, n + 1); });
   state.SetLabel("grid, 0.5 m cells");
 }
 BENCHMARK(BM_GridPointIndex)->Arg(1000)->Arg(5000)->Arg(20000)->Unit(benchmark::kMillisecond);
@@ -245,7 +239,13 @@ class ExactMotionValidator : public ob::MotionValidator {
   const CollisionChecker& c_;
 };
 
-Runs run_ompl(const Scene& scene, std::size_t iterations, int* invalid_paths, int seeds = kSeeds) {
+// OMPL's planners compared: RRT* with the settings of ours, and its own
+// asymptotically optimal ones with their defaults (issue 17).
+enum class OmplPlanner { kRrtStar, kInformedRrtStar, kBitStar };
+
+// `iterations` > 0: that many iterations; else `seconds` of wall time.
+Runs run_ompl(const Scene& scene, std::size_t iterations, int* invalid_paths, int seeds = kSeeds,
+              OmplPlanner kind = OmplPlanner::kRrtStar, double seconds = 0.0) {
   Runs r;
   const CollisionChecker checker = make_collision_checker(scene);
   for (int k = 0; k < seeds; ++k) {
@@ -271,16 +271,26 @@ Runs run_ompl(const Scene& scene, std::size_t iterations, int* invalid_paths, in
     auto pdef = std::make_shared<ob::ProblemDefinition>(si);
     pdef->setStartAndGoalStates(start, goal, PlannerSettings{}.goal_tolerance);
     pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
-    auto planner = std::make_shared<og::RRTstar>(si);
-    planner->setRange(0.5);
-    planner->setGoalBias(0.05);
-    planner->setKNearest(false);
+    ob::PlannerPtr planner;
+    if (kind == OmplPlanner::kBitStar) {
+      planner = std::make_shared<og::BITstar>(si);
+    } else {
+      auto rrt = kind == OmplPlanner::kInformedRrtStar ? std::make_shared<og::InformedRRTstar>(si)
+                                                       : std::make_shared<og::RRTstar>(si);
+      rrt->setRange(0.5);
+      rrt->setGoalBias(0.05);
+      rrt->setKNearest(false);
+      planner = rrt;
+    }
     planner->setProblemDefinition(pdef);
     planner->setup();
+    // The iteration condition's conversion refers to the object: it must outlive solve().
     ob::IterationTerminationCondition itc(static_cast<unsigned>(iterations));
+    const ob::PlannerTerminationCondition ptc =
+        iterations > 0 ? ob::PlannerTerminationCondition(itc) : ob::timedPlannerTerminationCondition(seconds);
     const double c0 = thread_cpu_s();
     const auto t0 = std::chrono::steady_clock::now();
-    const ob::PlannerStatus status = planner->solve(itc);
+    const ob::PlannerStatus status = planner->solve(ptc);
     r.cpu_s.push_back(thread_cpu_s() - c0);
     r.time_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     if (status == ob::PlannerStatus::EXACT_SOLUTION && pdef->hasExactSolution()) {
@@ -343,6 +353,46 @@ BENCHMARK(BM_PlanningVsOmpl)
     ->ArgsProduct({{0, 1}, {1000, 5000, 20000}})
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
+
+// 0.1 s of one core on the wall-gap world, seeds 1..5, median costs and the worst
+// against the optimum (19.53 m): our RRT* then tighten_path (the planner given
+// 0.09 s, the rest left to the tightening, a few ms) beside OMPL's informed
+// RRT* and BIT* given the whole 0.1 s (issue 17's target: within 2 %).
+void BM_OptimalIn100ms(benchmark::State& state) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  const Scene scene = wall_gap_scene();
+  const CollisionChecker checker = make_collision_checker(scene);
+  std::vector<double> tw, tw_time;
+  Runs inf, bit;
+  int invalid = 0;
+  for (auto _ : state) {
+    tw.clear();
+    tw_time.clear();
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      PlannerSettings s = comparison_settings(1000000, seed);
+      s.time_budget_s = 0.09;
+      const auto t0 = std::chrono::steady_clock::now();
+      const PlanResult r = RrtStar().plan(checker, scene.start, scene.goal, s);
+      tw.push_back(r.success ? path_length(tighten_path(r.path, checker)) : std::numeric_limits<double>::infinity());
+      tw_time.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    inf = run_ompl(scene, 0, &invalid, 5, OmplPlanner::kInformedRrtStar, 0.1);
+    bit = run_ompl(scene, 0, &invalid, 5, OmplPlanner::kBitStar, 0.1);
+  }
+  const auto worst = [](const std::vector<double>& c) { return c.empty() ? 0.0 : *std::max_element(c.begin(), c.end()) / 19.53; };
+  state.counters["tw_cost_m"] = median(tw);
+  state.counters["tw_worst_to_optimum"] = worst(tw);
+  state.counters["tw_time_ms"] = 1e3 * median(tw_time);
+  state.counters["informed_rrtstar_cost_m"] = median(inf.cost);
+  state.counters["informed_rrtstar_worst_to_optimum"] = worst(inf.cost);
+  state.counters["informed_rrtstar_fail"] = inf.failures;
+  state.counters["bitstar_cost_m"] = median(bit.cost);
+  state.counters["bitstar_worst_to_optimum"] = worst(bit.cost);
+  state.counters["bitstar_fail"] = bit.failures;
+  state.counters["ompl_invalid"] = invalid;
+  state.SetLabel("wall-gap, 0.1 s, seeds 1..5, medians");
+}
+BENCHMARK(BM_OptimalIn100ms)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 // Median costs on 40 seeds (1000 ... 1039 for us; OMPL continues its global
 // seed's stream), same settings as BM_PlanningVsOmpl; times are not reported.

@@ -42,6 +42,14 @@ TEST(SubdividePath, NoSegmentAboveTheMaximumSameGeometry) {
   EXPECT_EQ(subdivide_path({{0, 0, 0}, {1, 0, 0}}, 0.25).size(), 5u);  // 4 parts of 0.25
 }
 
+// A post-processed path: the same ends as the original and every segment free.
+void expect_free_with_the_same_ends(const std::vector<Vec3>& out, const std::vector<Vec3>& original,
+                                    const CollisionChecker& c) {
+  EXPECT_EQ(out.front(), original.front());
+  EXPECT_EQ(out.back(), original.back());
+  for (std::size_t i = 1; i < out.size(); ++i) EXPECT_TRUE(c.is_free(out[i - 1], out[i]));
+}
+
 TEST(ShortcutPath, FreeAndNeverIncreasesLength) {
   const Scene s = wall_gap_scene();
   const CollisionChecker c = make_collision_checker(s);
@@ -52,10 +60,8 @@ TEST(ShortcutPath, FreeAndNeverIncreasesLength) {
     const PlanResult r = RrtStar().plan(s, st);
     ASSERT_TRUE(r.success);
     const std::vector<Vec3> out = shortcut_path(r.path, c);
-    EXPECT_EQ(out.front(), r.path.front());
-    EXPECT_EQ(out.back(), r.path.back());
+    expect_free_with_the_same_ends(out, r.path, c);
     EXPECT_LE(path_length(out), path_length(r.path) * (1 + 1e-12));
-    for (std::size_t i = 1; i < out.size(); ++i) EXPECT_TRUE(c.is_free(out[i - 1], out[i]));
   }
   // A path through an obstacle is left alone.
   const std::vector<Vec3> bad{{1, 1, 1}, {5, 1, 1}, {9, 9, 1}};
@@ -78,10 +84,8 @@ TEST(TightenPath, FreeShorterAndNearTheOptimumOnTheWallGapWorld) {
     const PlanResult r = RrtStar().plan(s, st);
     ASSERT_TRUE(r.success);
     const std::vector<Vec3> out = tighten_path(r.path, c);
-    EXPECT_EQ(out.front(), r.path.front());
-    EXPECT_EQ(out.back(), r.path.back());
+    expect_free_with_the_same_ends(out, r.path, c);
     EXPECT_LE(path_length(out), path_length(shortcut_path(r.path, c)));
-    for (std::size_t i = 1; i < out.size(); ++i) EXPECT_TRUE(c.is_free(out[i - 1], out[i]));
     EXPECT_LT(path_length(out), 19.53 * 1.02) << "seed " << seed;
     EXPECT_GT(path_length(out), 19.53 * 0.999) << "seed " << seed;  // never below the optimum
   }
