@@ -3,7 +3,7 @@
 // new tool for path planning", TR 98-11, 1998; as stated in Karaman & Frazzoli,
 // "Sampling-based algorithms for optimal motion planning", IJRR 2011), with the
 // paper's goal bias. Each iteration: sample (the goal at rate goal_bias, else
-// uniform in the arena), nearest vertex (k-d tree), steer by at most eta, add
+// uniform in the arena), nearest vertex (GridPointIndex), steer by at most eta, add
 // the edge when the exact segment check says it is free.
 #include "tubewatch/planning/planner.hpp"
 

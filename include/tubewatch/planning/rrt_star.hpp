@@ -2,7 +2,7 @@
 // RRT*: the paper's Algorithm 2 (Karaman & Frazzoli, "Sampling-based
 // algorithms for optimal motion planning", IJRR 2011; RRT from LaValle 1998).
 // After steering to x_new: the neighbours within r = min(gamma (log n / n)^(1/3),
-// eta) (k-d tree radius query), the parent that minimises cost-to-come among
+// eta) (a GridPointIndex radius query), the parent that minimises cost-to-come among
 // those with a free segment, then rewiring of every neighbour that gets cheaper
 // through x_new, with the new costs propagated to the rewired subtrees (so every
 // vertex's cost is always the length of its tree path). Vertex costs only
