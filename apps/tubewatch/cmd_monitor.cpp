@@ -367,7 +367,8 @@ void run_monitor(const MonitorOptions& o) {
   if (o.json) {
     nlohmann::json j;
     j["horizons"] = nlohmann::json::array();
-    for (const HorizonResult& h : r.horizons) {
+    for (std::size_t hi = 0; hi < r.horizons.size(); ++hi) {
+      const HorizonResult& h = r.horizons[hi];
       nlohmann::json e;
       e["horizon_s"] = h.horizon_s;
       e["mode"] = to_string(h.mode);
@@ -383,7 +384,7 @@ void run_monitor(const MonitorOptions& o) {
       e["max_width_m"] = json_number(h.scores.max_width_m);
       e["tubes"] = h.tubes.size();
       if (!sampled.empty()) {
-        const TubeTightness& t = sampled[j["horizons"].size()];
+        const TubeTightness& t = sampled[hi];
         nlohmann::json sj;
         sj["flights_per_tube"] = o.sampled_flights;
         sj["seed"] = o.seed;

@@ -77,28 +77,47 @@ void fly(Flight& f, const std::vector<Sent>& sent, double t0, double t1) {
   }
 }
 
-}  // namespace
+// What every tube of a log shares: the route and the log's acting commands.
+struct LogContext {
+  ClosedLoopRoute route;
+  std::vector<IntervalVector3> acting;
+};
 
-SampledTube sample_closed_loop_tube(const FlightLog& log, const UncertainModel& model, const MonitorSettings& settings,
-                                    std::size_t s, std::size_t end_sample, std::size_t flights, std::uint64_t seed) {
+LogContext log_context(const FlightLog& log, const UncertainModel& model, const MonitorSettings& settings) {
   if (!model.is_lag()) throw SettingError("sampled tubes: only the lag (drone) model is sampled");
   if (settings.closed_loop.ki != 0.0) throw SettingError("sampled tubes: ki must be 0 (the monitor's default)");
+  const LagVelocityModel& l = model.lag();
+  return {closed_loop_route(log, settings), l.delayed() ? acting_commands(log, l) : std::vector<IntervalVector3>{}};
+}
+
+SampledTube sample_tube(const FlightLog& log, const UncertainModel& model, const MonitorSettings& settings,
+                        const LogContext& ctx, std::size_t s, std::size_t end_sample, std::size_t flights,
+                        std::uint64_t seed) {
   if (flights == 0) throw SettingError("sampled tubes: flights must be at least 1");
   if (!(s < end_sample && end_sample < log.samples.size())) throw SettingError("sampled tubes: bad tube range");
   const LagVelocityModel& l = model.lag();
-  const ClosedLoopRoute route = closed_loop_route(log, settings);
+  const ClosedLoopRoute& route = ctx.route;
+  const std::vector<IntervalVector3>& acting = ctx.acting;
   const double r = settings.sensor_box_m;
-  const std::vector<IntervalVector3> acting = l.delayed() ? acting_commands(log, l) : std::vector<IntervalVector3>{};
   const IntervalVector3 v0 = acting.empty() ? lag_initial_velocity(log, s, r, l)
                                             : lag_initial_velocity(log, acting, s, r, l);
   const TrackerState tracker0 = closed_loop_tracker_at(route, log, s);
   const double period = settings.closed_loop.control_rate_hz > 0.0 ? 1.0 / settings.closed_loop.control_rate_hz : 0.0;
   const double t_start = log.samples[s].t, t_end = log.samples[end_sample].t;
 
-  // The log's commands up to the tube's start (all of them from the earliest one
-  // that may be in force: the whole log before s is kept, it is short).
+  // The log's commands up to the tube's start, from the last one sent at or before
+  // t_s - L_hi (less 1 ms for rounding): for every t >= t_s and L <= L_hi the
+  // command in force at t - L is that one or a later one, and none before it
+  // takes effect inside the tube.
+  std::size_t first = 0;
+  for (std::size_t j = s + 1; j-- > 0;) {
+    if (log.samples[j].t <= t_start - l.latency.ub() - 1e-3) {
+      first = j;
+      break;
+    }
+  }
   std::vector<Sent> history;
-  for (std::size_t j = 0; j <= s; ++j) history.push_back({log.samples[j].t, log.samples[j].command});
+  for (std::size_t j = first; j <= s; ++j) history.push_back({log.samples[j].t, log.samples[j].command});
 
   SampledTube out;
   out.start_sample = s;
@@ -169,14 +188,22 @@ SampledTube sample_closed_loop_tube(const FlightLog& log, const UncertainModel& 
   return out;
 }
 
+}  // namespace
+
+SampledTube sample_closed_loop_tube(const FlightLog& log, const UncertainModel& model, const MonitorSettings& settings,
+                                    std::size_t s, std::size_t end_sample, std::size_t flights, std::uint64_t seed) {
+  return sample_tube(log, model, settings, log_context(log, model, settings), s, end_sample, flights, seed);
+}
+
 TubeTightness measure_tightness(const FlightLog& log, const UncertainModel& model, const MonitorSettings& settings,
                                 const std::vector<MonitoredTube>& tubes, const SampledTubeSettings& sampling) {
   TubeTightness out;
+  const LogContext ctx = log_context(log, model, settings);
   double tube_sum = 0.0, sampled_sum = 0.0;
   for (const MonitoredTube& tube : tubes) {
     if (tube.model_contradicted || tube.comparisons.empty()) continue;
-    const SampledTube st = sample_closed_loop_tube(log, model, settings, tube.start_sample, tube.end_sample,
-                                                   sampling.flights, sampling.seed);
+    const SampledTube st =
+        sample_tube(log, model, settings, ctx, tube.start_sample, tube.end_sample, sampling.flights, sampling.seed);
     ++out.tubes;
     std::size_t step = 0;
     for (const Comparison& c : tube.comparisons) {

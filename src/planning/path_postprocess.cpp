@@ -35,11 +35,19 @@ std::vector<Vec3> subdivide_path(const std::vector<Vec3>& path, double max_segme
   return out;
 }
 
-std::vector<Vec3> shortcut_path(const std::vector<Vec3>& path, const CollisionChecker& checker) {
-  if (path.size() < 3) return path;
+namespace {
+
+bool all_segments_free(const std::vector<Vec3>& path, const CollisionChecker& checker) {
   for (std::size_t i = 1; i < path.size(); ++i) {
-    if (!checker.is_free(path[i - 1], path[i])) return path;
+    if (!checker.is_free(path[i - 1], path[i])) return false;
   }
+  return true;
+}
+
+}  // namespace
+
+std::vector<Vec3> shortcut_path(const std::vector<Vec3>& path, const CollisionChecker& checker) {
+  if (path.size() < 3 || !all_segments_free(path, checker)) return path;
   std::vector<Vec3> out{path.front()};
   std::size_t i = 0;
   while (i + 1 < path.size()) {
@@ -52,9 +60,7 @@ std::vector<Vec3> shortcut_path(const std::vector<Vec3>& path, const CollisionCh
 }
 
 std::vector<Vec3> tighten_path(const std::vector<Vec3>& path, const CollisionChecker& checker, int max_rounds) {
-  for (std::size_t i = 1; i < path.size(); ++i) {
-    if (!checker.is_free(path[i - 1], path[i])) return path;
-  }
+  if (!all_segments_free(path, checker)) return path;
   std::vector<Vec3> p = shortcut_path(path, checker);
   if (p.size() < 3) return p;
   // Each segment halved: a corner the path wraps may need a way point of its own.

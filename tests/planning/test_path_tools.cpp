@@ -50,14 +50,19 @@ void expect_free_with_the_same_ends(const std::vector<Vec3>& out, const std::vec
   for (std::size_t i = 1; i < out.size(); ++i) EXPECT_TRUE(c.is_free(out[i - 1], out[i]));
 }
 
+// RRT* on the wall-gap world with the default settings (step 0.5 m, goal bias 0.05).
+PlanResult wall_gap_plan(std::size_t iterations, std::uint64_t seed) {
+  PlannerSettings st;
+  st.max_iterations = iterations;
+  st.seed = seed;
+  return RrtStar().plan(wall_gap_scene(), st);
+}
+
 TEST(ShortcutPath, FreeAndNeverIncreasesLength) {
   const Scene s = wall_gap_scene();
   const CollisionChecker c = make_collision_checker(s);
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-    PlannerSettings st;
-    st.max_iterations = 1500;
-    st.seed = seed;
-    const PlanResult r = RrtStar().plan(s, st);
+    const PlanResult r = wall_gap_plan(1500, seed);
     ASSERT_TRUE(r.success);
     const std::vector<Vec3> out = shortcut_path(r.path, c);
     expect_free_with_the_same_ends(out, r.path, c);
@@ -76,12 +81,7 @@ TEST(TightenPath, FreeShorterAndNearTheOptimumOnTheWallGapWorld) {
   const Scene s = wall_gap_scene();
   const CollisionChecker c = make_collision_checker(s);
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    PlannerSettings st;
-    st.max_iterations = 10000;
-    st.step = 0.5;
-    st.goal_bias = 0.05;
-    st.seed = seed;
-    const PlanResult r = RrtStar().plan(s, st);
+    const PlanResult r = wall_gap_plan(10000, seed);
     ASSERT_TRUE(r.success);
     const std::vector<Vec3> out = tighten_path(r.path, c);
     expect_free_with_the_same_ends(out, r.path, c);
