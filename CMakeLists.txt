@@ -60,6 +60,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/tubewatch/version.hpp @ONLY)
 
@@ -93,6 +94,8 @@ endfunction()
 tw_module(core)
 tw_module(arithmetic  DEPS core)
 tw_module(integration DEPS arithmetic)
+# Eigen: the QR frame of qr_condensation.cpp only (not in any header).
+target_link_libraries(tubewatch_integration PRIVATE Eigen3::Eigen)
 tw_module(geometry    DEPS core)
 tw_module(scene       DEPS geometry arithmetic LIBS yaml-cpp)
 tw_module(planning    DEPS scene LIBS nanoflann::nanoflann)
@@ -162,6 +165,9 @@ if(TUBEWATCH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+# The ARCH-COMP problems as user programs (examples/arch; run as tests when the
+# tests are built).
+add_subdirectory(examples/arch)
 if(TUBEWATCH_BUILD_BENCH AND NOT TUBEWATCH_SANITIZE)
   add_subdirectory(bench)
 endif()

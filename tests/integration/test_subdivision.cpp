@@ -53,6 +53,23 @@ TEST(Subdivision, VerifiesTheArchVanDerPolAndEveryPieceHoldsItsSamples) {
   EXPECT_NEAR(area, 0.3 * 0.1, 1e-12);
 }
 
+// The benchmark's configuration (Arch/VDP): the QR frame (qr_condensation.hpp),
+// 64 symbols; two pieces instead of ten, each holding its sampled solutions.
+TEST(Subdivision, TheQrFrameVerifiesVanDerPolWithFewerPieces) {
+  IntegratorSettings s = test::integrator_settings(IntegrationMethod::kRk4, 1e-8);
+  s.max_noise_symbols = 64;
+  s.condensation = SymbolCondensation::kQrFrame;
+  const SubdividedTube r = integrate_subdivided<QuadraticForm>(reference_fields::VanDerPol{}, arch_vdp(), 7.0, s, below_2_75(1));
+  ASSERT_TRUE(r.complete());
+  EXPECT_LE(r.pieces.size(), 4u);
+  for (const SubdivisionPiece& piece : r.pieces) {
+    EXPECT_LT(piece.tube.hull()[1].ub(), 2.75);
+    const auto rep = test::check_samples(reference_fields::VanDerPol{}, piece.tube, test::sample_problems(piece.problem, 40, 3 + piece.path, 7.0));
+    EXPECT_EQ(rep.escapes, 0u) << rep.first;
+    EXPECT_GT(rep.checks, 100u);
+  }
+}
+
 TEST(Subdivision, TheSameResultWithTwoThreads) {
   const SubdividedTube one = integrate_subdivided<QuadraticForm>(reference_fields::VanDerPol{}, arch_vdp(), 7.0, test::integrator_settings(IntegrationMethod::kRk4, 1e-8), below_2_75(1));
   const SubdividedTube two = integrate_subdivided<QuadraticForm>(reference_fields::VanDerPol{}, arch_vdp(), 7.0, test::integrator_settings(IntegrationMethod::kRk4, 1e-8), below_2_75(2));

@@ -49,6 +49,7 @@
 #include <cstdint>
 #include <limits>
 #include <span>
+#include <stdexcept>
 #include <vector>
 
 #include "tubewatch/arithmetic/affine_terms.hpp"
@@ -354,6 +355,34 @@ class AffineForm {
     terms_.set_size(static_cast<std::size_t>(out - terms_.begin()));
     normalize();
     return n;
+  }
+  /// Replaces every term whose symbol is not kept by keep(id), and the error
+  /// term, by `added` (ids increasing and larger than every kept id; zero
+  /// coefficients are skipped) and the error term `error` (>= 0). Not an
+  /// enclosure by itself: the caller proves that the new terms and error enclose
+  /// what they replace (integration/qr_condensation.cpp does, for the state of
+  /// an integration). A non-finite coefficient or error gives the unbounded form;
+  /// ids out of order are a logic error (std::invalid_argument).
+  template <class Keep>
+  void replace_terms_and_error(Keep&& keep, std::span<const AffineTerm> added, double error) {
+    if (is_empty()) return;
+    AffineTerm* out = terms_.begin();
+    for (const AffineTerm& t : terms_) {
+      if (keep(t.id)) *out++ = t;
+    }
+    terms_.set_size(static_cast<std::size_t>(out - terms_.begin()));
+    for (const AffineTerm& t : added) {
+      if (t.coef == 0.0) continue;
+      if (terms_.size() > 0 && !(terms_.span().back().id < t.id))
+        throw std::invalid_argument("AffineForm::replace_terms_and_error: ids not increasing");
+      if (!std::isfinite(t.coef)) {
+        *this = entire();
+        return;
+      }
+      terms_.push_back(t);
+    }
+    err_ = error >= 0.0 ? error : rounding::kInf;  // NaN -> unbounded
+    normalize();
   }
   /// Replaces the error term e by e*eps_id for a symbol id larger than every id
   /// of this form (exact: [-e, e] = {e*eps}); used by condensing to turn an

@@ -85,6 +85,7 @@
 #include <limits>
 #include <new>
 #include <span>
+#include <stdexcept>
 #include <type_traits>
 #include <vector>
 
@@ -318,6 +319,31 @@ class QuadraticForm {
     drop_cached_range();
     normalize();
     return n;
+  }
+  /// AffineForm::replace_terms_and_error for the first-order terms (the
+  /// second-order terms, among primary symbols, are kept): the caller proves the
+  /// enclosure (integration/qr_condensation.cpp).
+  template <class Keep>
+  void replace_terms_and_error(Keep&& keep, std::span<const AffineTerm> added, double error) {
+    if (is_empty()) return;
+    AffineTerm* out = lin_.begin();
+    for (const AffineTerm& t : lin_) {
+      if (keep(t.id)) *out++ = t;
+    }
+    lin_.set_size(static_cast<std::size_t>(out - lin_.begin()));
+    for (const AffineTerm& t : added) {
+      if (t.coef == 0.0) continue;
+      if (lin_.size() > 0 && !(lin_.span().back().id < t.id))
+        throw std::invalid_argument("QuadraticForm::replace_terms_and_error: ids not increasing");
+      if (!std::isfinite(t.coef)) {
+        *this = entire();
+        return;
+      }
+      lin_.push_back(t);
+    }
+    err_ = error >= 0.0 ? error : rounding::kInf;  // NaN -> unbounded
+    drop_cached_range();
+    normalize();
   }
   /// Replaces e by e*eps_id, id larger than every id of the form and not primary
   /// (exact: [-e, e] = {e eps}; the set, hence a cached range, is unchanged).

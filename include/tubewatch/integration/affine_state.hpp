@@ -24,13 +24,17 @@
 // the symbols of the initial state and of the parameters first (they carry the
 // correlation that matters: a parameter and the states it drives), then the
 // largest; the error is then named as above. Only the correlation carried by
-// the absorbed symbols is lost, never the enclosure.
+// the absorbed symbols is lost, never the enclosure. With
+// SymbolCondensation::kQrFrame, the condensed deviations are boxed in a frame
+// that turns with the flow instead (Lohner's method, qr_condensation.hpp).
 #include <algorithm>
 #include <cstddef>
 #include <vector>
 
 #include "tubewatch/arithmetic/affine_form.hpp"
+#include "tubewatch/integration/integrator_settings.hpp"
 #include "tubewatch/integration/number_traits.hpp"
+#include "tubewatch/integration/qr_condensation.hpp"
 #include "tubewatch/integration/state_arithmetic.hpp"
 #include "tubewatch/integration/symbol_condensation.hpp"
 
@@ -42,9 +46,12 @@ inline Interval range_of(const AffineForm& x) noexcept { return x.to_interval();
 template <>
 struct StateArithmetic<AffineForm> {
   struct Context {
-    explicit Context(std::size_t max_terms_per_component = 0) : max_terms(max_terms_per_component) {}
+    explicit Context(std::size_t max_terms_per_component = 0,
+                     SymbolCondensation mode = SymbolCondensation::kPerComponent)
+        : max_terms(max_terms_per_component), condensation(mode) {}
     NoiseSymbols symbols;
-    std::size_t max_terms = 0;                 ///< 0: no condensation
+    std::size_t max_terms = 0;                 ///< 0: no condensation (kPerComponent)
+    SymbolCondensation condensation = SymbolCondensation::kPerComponent;
     std::vector<NoiseSymbolId> initial_ids;    ///< symbols of the initial state and parameters (sorted)
   };
 
@@ -61,7 +68,19 @@ struct StateArithmetic<AffineForm> {
   /// Condenses and names the error terms of every component (see the file comment).
   /// Constant parameters carry no error term (the integrator copies them), so they
   /// keep their single symbol.
+  /// With kQrFrame: once a component holds max_terms symbols or more, every
+  /// deviation that is not of the initial state or the parameters, this step's
+  /// errors included, goes into the QR frame (qr_condensation.hpp), one symbol
+  /// per component; between condensations the symbols are carried by the flow,
+  /// which never wraps them (condensing at every step wrapped a little at every
+  /// step: Laub-Loomis grew 100x its first-order width).
   static void finish_step(std::vector<AffineForm>& z, Context& c) {
+    if (c.condensation == SymbolCondensation::kQrFrame) {
+      const bool full = std::any_of(z.begin(), z.end(), [&](const AffineForm& x) { return x.size() + 1 > c.max_terms; });
+      if (full) condense_in_qr_frame(z, c.initial_ids, c.symbols);
+      for (auto& x : z) x.name_error_term(c.symbols.fresh());
+      return;
+    }
     for (auto& x : z) {
       if (c.max_terms > 0 && x.size() + 1 > c.max_terms) condense_keeping_initial(x, c.initial_ids, c.max_terms);
       x.name_error_term(c.symbols.fresh());

@@ -19,6 +19,22 @@ std::string to_string(IntegrationMethod m);
 /// Parses the names of to_string; throws SettingError otherwise.
 IntegrationMethod parse_integration_method(const std::string& name);
 
+/// How the symbols of an affine or quadratic state are condensed after a step
+/// (the interval state has none).
+enum class SymbolCondensation {
+  /// Per component, when it holds max_noise_symbols or more: its smallest terms
+  /// into its error term, then one fresh symbol per component (an axis-aligned
+  /// box; symbol_condensation.hpp). Cheap; wraps on flows that turn the state.
+  kPerComponent,
+  /// Once a component holds max_noise_symbols symbols or more (0: after every
+  /// step), every symbol that is not of the initial state or the parameters, and
+  /// the error terms, into one symbol per component in the QR frame of those
+  /// deviations (Lohner's method, qr_condensation.hpp): the condensed part is
+  /// boxed along what the flow did, not along the axes. Use a large budget
+  /// (128-512): between condensations the symbols are carried without wrapping.
+  kQrFrame,
+};
+
 struct IntegratorSettings {
   IntegrationMethod method = IntegrationMethod::kHeun;
   int taylor_order = 4;  ///< order of the Taylor method (1..20)
@@ -46,6 +62,7 @@ struct IntegratorSettings {
   /// limit. 8 matches the inline buffer of AffineForm (no heap traffic); on the
   /// drone model 4..32 give the same widths (each axis only needs its own symbols).
   std::size_t max_noise_symbols = 8;
+  SymbolCondensation condensation = SymbolCondensation::kPerComponent;
 
   std::size_t max_steps = 10'000'000;  ///< safety limit; reaching it throws ValidationError
 };

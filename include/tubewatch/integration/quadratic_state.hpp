@@ -26,7 +26,9 @@
 #include <vector>
 
 #include "tubewatch/arithmetic/quadratic_form.hpp"
+#include "tubewatch/integration/integrator_settings.hpp"
 #include "tubewatch/integration/number_traits.hpp"
+#include "tubewatch/integration/qr_condensation.hpp"
 #include "tubewatch/integration/state_arithmetic.hpp"
 #include "tubewatch/integration/symbol_condensation.hpp"
 
@@ -38,9 +40,12 @@ inline Interval range_of(const QuadraticForm& x) noexcept { return x.to_interval
 template <>
 struct StateArithmetic<QuadraticForm> {
   struct Context {
-    explicit Context(std::size_t max_terms_per_component = 0) : max_terms(max_terms_per_component) {}
+    explicit Context(std::size_t max_terms_per_component = 0,
+                     SymbolCondensation mode = SymbolCondensation::kPerComponent)
+        : max_terms(max_terms_per_component), condensation(mode) {}
     NoiseSymbols symbols;
     std::size_t max_terms = 0;               ///< 0: no condensation (first-order terms only)
+    SymbolCondensation condensation = SymbolCondensation::kPerComponent;
     std::vector<NoiseSymbolId> initial_ids;  ///< symbols of the initial state and parameters (sorted)
   };
 
@@ -58,6 +63,13 @@ struct StateArithmetic<QuadraticForm> {
   /// Condenses and names the error terms of every component (see the file comment).
   static void finish_step(std::vector<QuadraticForm>& z, Context& c) {
     const NoiseSymbolId primary = c.initial_ids.empty() ? 0 : c.initial_ids.back() + 1;
+    if (c.condensation == SymbolCondensation::kQrFrame) {  // as the affine state (affine_state.hpp)
+      for (auto& x : z) x.raise_primary_limit(primary);
+      const bool full = std::any_of(z.begin(), z.end(), [&](const QuadraticForm& x) { return x.size() + 1 > c.max_terms; });
+      if (full) condense_in_qr_frame(z, c.initial_ids, c.symbols);
+      for (auto& x : z) x.name_error_term(c.symbols.fresh());
+      return;
+    }
     for (auto& x : z) {
       x.raise_primary_limit(primary);
       if (c.max_terms > 0 && x.size() + 1 > c.max_terms) condense_keeping_initial(x, c.initial_ids, c.max_terms);

@@ -60,4 +60,32 @@ struct Robertson {
   }
 };
 
+/// Two coupled Van der Pol oscillators (ARCH-COMP CVDP23), state (x1, y1, x2, y2),
+/// coupling b = p[0]: x_i' = y_i, y1' = (1 - x1^2) y1 + b (x2 - x1) - x1,
+/// y2' = (1 - x2^2) y2 - b (x2 - x1) - x2.
+struct CoupledVanDerPol {
+  template <class T>
+  void operator()(const T&, std::span<const T> x, std::span<const T> p, std::span<T> dx) const {
+    const T coupling = p[0] * (x[2] - x[0]);
+    dx[0] = x[1];
+    dx[1] = (1.0 - x[0] * x[0]) * x[1] + coupling - x[0];
+    dx[2] = x[3];
+    dx[3] = (1.0 - x[2] * x[2]) * x[3] - coupling - x[2];
+  }
+};
+
+/// Laub-Loomis (a 7-D model of enzymatic activity; ARCH-COMP LALO20), no parameter.
+struct LaubLoomis {
+  template <class T>
+  void operator()(const T&, std::span<const T> x, std::span<const T>, std::span<T> dx) const {
+    dx[0] = 1.4 * x[2] - 0.9 * x[0];
+    dx[1] = 2.5 * x[4] - 1.5 * x[1];
+    dx[2] = 0.6 * x[6] - 0.8 * (x[1] * x[2]);
+    dx[3] = 2.0 - 1.3 * (x[2] * x[3]);
+    dx[4] = 0.7 * x[0] - x[3] * x[4];
+    dx[5] = 0.3 * x[0] - 3.1 * x[5];
+    dx[6] = 1.8 * x[5] - 1.5 * (x[1] * x[6]);
+  }
+};
+
 }  // namespace tubewatch::reference_fields

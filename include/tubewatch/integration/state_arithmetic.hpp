@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "tubewatch/arithmetic/interval.hpp"
+#include "tubewatch/integration/integrator_settings.hpp"
 
 namespace tubewatch {
 
@@ -27,7 +28,7 @@ struct StateArithmetic;
 template <>
 struct StateArithmetic<Interval> {
   struct Context {
-    explicit Context(std::size_t /*max_symbols*/ = 0) {}
+    explicit Context(std::size_t /*max_symbols*/ = 0, SymbolCondensation /*mode*/ = {}) {}
   };
   static Interval make(const Interval& x, Context&) { return x; }
   static Interval add_error(const Interval& x, const Interval& e, Context&) { return x + e; }

@@ -118,7 +118,7 @@ class ValidatedIntegrator {
       : field_(std::move(field)),
         problem_(std::move(problem)),
         settings_(settings),
-        ctx_(settings.max_noise_symbols) {
+        ctx_(settings.max_noise_symbols, settings.condensation) {
     check_problem(problem_);
     check_settings(settings_);
     n_ = problem_.state_dimension();
