@@ -41,8 +41,10 @@ using namespace tubewatch;
 
 namespace {
 
-IntegratorSettings arch_settings(IntegrationMethod method, double tol, std::size_t symbols = 8) {
+IntegratorSettings arch_settings(IntegrationMethod method, double tol, std::size_t symbols = 8,
+                                 SymbolCondensation condensation = SymbolCondensation::kPerComponent) {
   IntegratorSettings s;
+  s.condensation = condensation;
   s.method = method;
   s.abs_tolerance = tol;
   s.max_noise_symbols = symbols;
@@ -117,23 +119,12 @@ void BM_ArchVdp(benchmark::State& st, IntegrationMethod method, double tol) {
                        });
 }
 
-struct LaubLoomis {
-  template <class T>
-  void operator()(const T&, std::span<const T> x, std::span<const T>, std::span<T> dx) const {
-    dx[0] = 1.4 * x[2] - 0.9 * x[0];
-    dx[1] = 2.5 * x[4] - 1.5 * x[1];
-    dx[2] = 0.6 * x[6] - 0.8 * (x[1] * x[2]);
-    dx[3] = 2.0 - 1.3 * (x[2] * x[3]);
-    dx[4] = 0.7 * x[0] - x[3] * x[4];
-    dx[5] = 0.3 * x[0] - 3.1 * x[5];
-    dx[6] = 1.8 * x[5] - 1.5 * (x[1] * x[6]);
-  }
-};
 
 template <class State>
-void BM_ArchVdpSplit(benchmark::State& st, IntegrationMethod method, double tol, unsigned threads) {
+void BM_ArchVdpSplit(benchmark::State& st, IntegrationMethod method, double tol, unsigned threads,
+                     std::size_t symbols = 8, SymbolCondensation condensation = SymbolCondensation::kPerComponent) {
   const InitialValueProblem p = arch_vdp();
-  const IntegratorSettings s = arch_settings(method, tol);
+  const IntegratorSettings s = arch_settings(method, tol, symbols, condensation);
   SubdivisionSettings sub;
   sub.threads = threads;
   sub.max_depth = 8;
@@ -155,11 +146,12 @@ void BM_ArchVdpSplit(benchmark::State& st, IntegrationMethod method, double tol,
 }
 
 template <class State>
-void BM_ArchLalo(benchmark::State& st, double W, IntegrationMethod method, double tol, std::size_t symbols) {
+void BM_ArchLalo(benchmark::State& st, double W, IntegrationMethod method, double tol, std::size_t symbols,
+                 SymbolCondensation condensation = SymbolCondensation::kPerComponent) {
   InitialValueProblem p;
   for (double c : {1.2, 1.05, 1.5, 2.4, 1.0, 0.1, 0.45}) p.initial_state.push_back(Interval(c - W, c + W));
   const double bound = W > 0.075 ? 5.0 : 4.5;
-  run_tube_case<State>(st, LaubLoomis{}, p, 20.0, arch_settings(method, tol, symbols),
+  run_tube_case<State>(st, reference_fields::LaubLoomis{}, p, 20.0, arch_settings(method, tol, symbols, condensation),
                        [bound](const Tube* t, benchmark::State& s) -> std::pair<bool, double> {
                          const double x4 = t != nullptr ? t->hull()[3].ub() : -1.0;
                          s.counters["x4_max"] = x4;
@@ -188,22 +180,52 @@ const bool kRegistered = [] {
   lovo("Arch/LOVO21/affine/heun/1e-6", false, M::kHeun, 1e-6);
   lovo("Arch/LOVO21/affine/rk4/1e-8", false, M::kRk4, 1e-8);
   lovo("Arch/LOVO21/quadratic/heun/1e-6", true, M::kHeun, 1e-6);
-  benchmark::RegisterBenchmark("Arch/VDP", [](benchmark::State& st) { BM_ArchVdpSplit<QuadraticForm>(st, M::kRk4, 1e-8, 1); })
+  // VDP: the QR frame with 64 symbols (2 pieces); /per-component: the axis-aligned
+  // condensation of before (10 pieces).
+  constexpr auto kQrVdp = SymbolCondensation::kQrFrame;
+  benchmark::RegisterBenchmark("Arch/VDP", [=](benchmark::State& st) { BM_ArchVdpSplit<QuadraticForm>(st, M::kRk4, 1e-8, 1, 64, kQrVdp); })
       ->Unit(benchmark::kMillisecond)
       ->UseRealTime();
-  benchmark::RegisterBenchmark("Arch/VDP/threads:2", [](benchmark::State& st) { BM_ArchVdpSplit<QuadraticForm>(st, M::kRk4, 1e-8, 2); })
+  benchmark::RegisterBenchmark("Arch/VDP/threads:2", [=](benchmark::State& st) { BM_ArchVdpSplit<QuadraticForm>(st, M::kRk4, 1e-8, 2, 64, kQrVdp); })
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark("Arch/VDP/per-component", [](benchmark::State& st) { BM_ArchVdpSplit<QuadraticForm>(st, M::kRk4, 1e-8, 1); })
       ->Unit(benchmark::kMillisecond)
       ->UseRealTime();
   benchmark::RegisterBenchmark("Arch/VDP/no-split", [](benchmark::State& st) { BM_ArchVdp<QuadraticForm>(st, M::kRk4, 1e-8); })
       ->Unit(benchmark::kMillisecond);
-  // LALO20: the affine forms (16 symbols a component) get W = 0.01 through,
-  // 50x wider than DynIbex at T (no preconditioning against wrapping yet); the
-  // second-order forms and the wider sets fail (verified = 0).
-  for (double W : {0.01, 0.05, 0.1}) {
-    const std::string w = W == 0.01 ? "W0.01" : (W == 0.05 ? "W0.05" : "W0.1");
-    benchmark::RegisterBenchmark(("Arch/LALO20/" + w).c_str(),
-                                 [W](benchmark::State& st) { BM_ArchLalo<AffineForm>(st, W, M::kRk4, 1e-8, 16); })
-        ->Unit(benchmark::kMillisecond);
+  // LALO20: affine forms, RK4, Lohner's QR frame for the condensed symbols
+  // (qr_condensation.hpp) once a component holds `symbols` of them. /per-component:
+  // the axis-aligned condensation of before, for the record (50x wider at W = 0.01,
+  // W = 0.05 fails).
+  // W = 0.1 with second-order forms (QuadraticForm: the products of the initial
+  // symbols kept), the same frame.
+  struct LaloCase {
+    const char* name;
+    bool quadratic;
+    double W, tol;
+    std::size_t symbols;
+    SymbolCondensation condensation;
+  };
+  constexpr auto kQr = SymbolCondensation::kQrFrame;
+  constexpr auto kBox = SymbolCondensation::kPerComponent;
+  for (const LaloCase& c : {LaloCase{"Arch/LALO20/W0.01", false, 0.01, 1e-6, 256, kQr},
+                            LaloCase{"Arch/LALO20/W0.05", false, 0.05, 1e-5, 512, kQr},
+                            LaloCase{"Arch/LALO20/W0.1", true, 0.1, 1e-4, 512, kQr},
+                            LaloCase{"Arch/LALO20/W0.01/quadratic", true, 0.01, 1e-5, 256, kQr},
+                            LaloCase{"Arch/LALO20/W0.05/quadratic", true, 0.05, 1e-5, 256, kQr},
+                            LaloCase{"Arch/LALO20/W0.1/quadratic/1024", true, 0.1, 1e-5, 1024, kQr},
+                            LaloCase{"Arch/LALO20/W0.1/affine", false, 0.1, 1e-5, 512, kQr},
+                            LaloCase{"Arch/LALO20/W0.01/qr/64", false, 0.01, 1e-6, 64, kQr},
+                            LaloCase{"Arch/LALO20/W0.01/per-component", false, 0.01, 1e-8, 16, kBox},
+                            LaloCase{"Arch/LALO20/W0.05/per-component", false, 0.05, 1e-8, 16, kBox}}) {
+    benchmark::RegisterBenchmark(c.name, [c](benchmark::State& st) {
+      if (c.quadratic) {
+        BM_ArchLalo<QuadraticForm>(st, c.W, M::kRk4, c.tol, c.symbols, c.condensation);
+      } else {
+        BM_ArchLalo<AffineForm>(st, c.W, M::kRk4, c.tol, c.symbols, c.condensation);
+      }
+    })->Unit(benchmark::kMillisecond);
   }
   benchmark::RegisterBenchmark("Arch/ROBE21/1", [](benchmark::State& st) { BM_ArchRobertson<AffineForm>(st, 1e2, 1e3, M::kRk4, 1e-8); })
       ->Unit(benchmark::kMillisecond)->Iterations(1);
