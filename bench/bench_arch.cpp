@@ -15,8 +15,13 @@
 //   split, 18.1 s, max y 2.689.
 // Arch/LALO20/W{0.01,0.05,0.1}: Laub-Loomis, 7-D, X0 = centre +- W, T = 20,
 //   property x4 < 4.5 (W = 0.1: < 5); width = the width of x4 at T (counter
-//   x4_max: its largest bound). DynIbex: W = 0.01 tuned RK4 9.21 s, width 0.0154;
-//   W = 0.05 tuned RK4 12.5 s, 0.741; W = 0.1 not verified.
+//   x4_max: its largest bound). Lohner's QR frame for the condensed symbols
+//   (integration/qr_condensation.hpp); W = 0.1 with second-order forms. DynIbex:
+//   W = 0.01 tuned RK4 9.21 s, width 0.0154; W = 0.05 tuned RK4 12.5 s, 0.741
+//   (tuned Heun 13.9 s, 0.314); W = 0.1 not verified.
+// Arch/CVDP23: coupled Van der Pol, b in [1, 3], T = 7, y1, y2 < 2.75; width = the
+//   largest y bound. Automatic subdivision (state and b), second-order forms, QR
+//   frame. DynIbex: not verified.
 // Arch/ROBE21/{1,2,3}: Robertson, stiff, (beta, gamma) = (1e2, 1e3), (1e3, 1e5),
 //   (1e3, 1e7), X0 = (1, 0, 0), T = 40; width = that of x + y + z at T, from the
 //   final box (the sum of its widths: an upper bound). Affine forms, RK4, tol 1e-8.
@@ -160,6 +165,66 @@ void BM_ArchLalo(benchmark::State& st, double W, IntegrationMethod method, doubl
                        });
 }
 
+// CVDP23: two coupled Van der Pol oscillators, b in [1, 3] (a parameter, split
+// like the state), X0 = [1.25, 1.55] x [2.35, 2.45] twice, T = 7, y1, y2 < 2.75
+// throughout; width = the largest y bound reached. Second-order forms in the QR
+// frame (64 symbols), automatic subdivision on `threads` threads.
+void BM_ArchCvdp(benchmark::State& st, unsigned threads, double tol) {
+  InitialValueProblem p;
+  p.initial_state = {Interval(1.25, 1.55), Interval(2.35, 2.45), Interval(1.25, 1.55), Interval(2.35, 2.45)};
+  p.parameters = {Interval(1.0, 3.0)};
+  SubdivisionSettings sub;
+  sub.threads = threads;
+  sub.max_depth = 14;
+  sub.max_pieces = 1u << 14;
+  sub.accept = [](const Tube& t) {
+    const IntervalBox h = t.hull();
+    return h[1].ub() < 2.75 && h[3].ub() < 2.75;
+  };
+  const IntegratorSettings s = arch_settings(IntegrationMethod::kRk4, tol, 64, SymbolCondensation::kQrFrame);
+  bool ok = false;
+  double y_max = -1.0, pieces = 0.0, attempts = 0.0;
+  for (auto _ : st) {
+    const SubdividedTube r = integrate_subdivided<QuadraticForm>(reference_fields::CoupledVanDerPol{}, p, 7.0, s, sub);
+    ok = r.complete();
+    y_max = -1.0;
+    for (const SubdivisionPiece& piece : r.pieces)
+      y_max = std::max({y_max, piece.tube.hull()[1].ub(), piece.tube.hull()[3].ub()});
+    pieces = static_cast<double>(r.pieces.size());
+    attempts = static_cast<double>(r.attempts);
+  }
+  st.counters["verified"] = ok ? 1.0 : 0.0;
+  st.counters["width"] = y_max;
+  st.counters["pieces"] = pieces;
+  st.counters["attempts"] = attempts;
+}
+
+// LALO20 W = 0.1 with affine forms, which one enclosure does not get through:
+// automatic subdivision (x4 < 5 throughout), on `threads` threads: the two-core
+// speed-up of the subdivision (the table's W = 0.1 needs no split).
+void BM_ArchLaloSplit(benchmark::State& st, unsigned threads) {
+  InitialValueProblem p;
+  for (double c : {1.2, 1.05, 1.5, 2.4, 1.0, 0.1, 0.45}) p.initial_state.push_back(Interval(c - 0.1, c + 0.1));
+  SubdivisionSettings sub;
+  sub.threads = threads;
+  sub.max_depth = 6;
+  sub.accept = [](const Tube& t) { return t.hull()[3].ub() < 5.0; };
+  const IntegratorSettings s = arch_settings(IntegrationMethod::kRk4, 1e-5, 512, SymbolCondensation::kQrFrame);
+  bool ok = false;
+  double width = -1.0, pieces = 0.0, attempts = 0.0;
+  for (auto _ : st) {
+    const SubdividedTube r = integrate_subdivided<AffineForm>(reference_fields::LaubLoomis{}, p, 20.0, s, sub);
+    ok = r.complete();
+    width = ok ? r.final_hull()[3].diam() : -1.0;
+    pieces = static_cast<double>(r.pieces.size());
+    attempts = static_cast<double>(r.attempts);
+  }
+  st.counters["verified"] = ok ? 1.0 : 0.0;
+  st.counters["width"] = width;
+  st.counters["pieces"] = pieces;
+  st.counters["attempts"] = attempts;
+}
+
 }  // namespace
 
 namespace {
@@ -227,6 +292,14 @@ const bool kRegistered = [] {
       }
     })->Unit(benchmark::kMillisecond);
   }
+  benchmark::RegisterBenchmark("Arch/LALO20/W0.1/affine-split", [](benchmark::State& st) { BM_ArchLaloSplit(st, 1); })
+      ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+  benchmark::RegisterBenchmark("Arch/LALO20/W0.1/affine-split/threads:2", [](benchmark::State& st) { BM_ArchLaloSplit(st, 2); })
+      ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+  benchmark::RegisterBenchmark("Arch/CVDP23", [](benchmark::State& st) { BM_ArchCvdp(st, 1, 1e-5); })
+      ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+  benchmark::RegisterBenchmark("Arch/CVDP23/threads:2", [](benchmark::State& st) { BM_ArchCvdp(st, 2, 1e-5); })
+      ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
   benchmark::RegisterBenchmark("Arch/ROBE21/1", [](benchmark::State& st) { BM_ArchRobertson<AffineForm>(st, 1e2, 1e3, M::kRk4, 1e-8); })
       ->Unit(benchmark::kMillisecond)->Iterations(1);
   benchmark::RegisterBenchmark("Arch/ROBE21/2", [](benchmark::State& st) { BM_ArchRobertson<AffineForm>(st, 1e3, 1e5, M::kRk4, 1e-8); })

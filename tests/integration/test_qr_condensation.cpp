@@ -216,4 +216,21 @@ TEST(QrCondensation, LaubLoomisWideSetIsVerifiedWithSecondOrderForms) {
   EXPECT_GT(rep.checks, 1000u);
 }
 
+// CVDP23 (bench Arch/CVDP23) is verified by subdividing into a few thousand pieces
+// integrated like this one (second-order forms, QR frame, 64 symbols): a piece at
+// the strong-coupling end, its sampled solutions (the parameter b sampled too)
+// inside its tube at every step.
+TEST(QrCondensation, ACoupledVanDerPolPieceHoldsItsSamples) {
+  InitialValueProblem p;
+  p.initial_state = {Interval(1.475, 1.55), Interval(2.425, 2.45), Interval(1.475, 1.55), Interval(2.425, 2.45)};
+  p.parameters = {Interval(2.875, 3.0)};
+  IntegratorSettings s = test::integrator_settings(IntegrationMethod::kRk4, 1e-6);
+  s.max_noise_symbols = 64;
+  s.condensation = SymbolCondensation::kQrFrame;
+  const Tube t = integrate<QuadraticForm>(reference_fields::CoupledVanDerPol{}, p, 7.0, s);
+  const auto rep = test::check_samples(reference_fields::CoupledVanDerPol{}, t, test::sample_problems(p, 64, 11, 7.0));
+  EXPECT_EQ(rep.escapes, 0u) << rep.first;
+  EXPECT_GT(rep.checks, 1000u);
+}
+
 }  // namespace
