@@ -33,6 +33,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <string>
 #include <utility>
@@ -78,6 +79,37 @@ void run_tube_case(benchmark::State& st, const Field& field, const InitialValueP
   st.counters["verified"] = result.first ? 1.0 : 0.0;
   st.counters["width"] = result.second;
   st.counters["steps"] = steps;
+}
+
+// A subdivided case: integrate_subdivided in the benchmark loop, then the
+// counters verified (complete), width (`width(result)`, -1 when incomplete),
+// pieces and attempts.
+template <class State, class Field, class Width>
+void run_split_case(benchmark::State& st, const Field& field, const InitialValueProblem& p, double t_end,
+                    const IntegratorSettings& s, const SubdivisionSettings& sub, Width&& width) {
+  bool ok = false;
+  double w = -1.0, pieces = 0.0, attempts = 0.0;
+  for (auto _ : st) {
+    const SubdividedTube r = integrate_subdivided<State>(field, p, t_end, s, sub);
+    ok = r.complete();
+    w = ok ? width(r) : -1.0;
+    pieces = static_cast<double>(r.pieces.size());
+    attempts = static_cast<double>(r.attempts);
+  }
+  st.counters["verified"] = ok ? 1.0 : 0.0;
+  st.counters["width"] = w;
+  st.counters["pieces"] = pieces;
+  st.counters["attempts"] = attempts;
+}
+
+// The largest upper bound of the given components over every piece's tube.
+double largest_bound(const SubdividedTube& r, std::initializer_list<std::size_t> components) {
+  double m = -1.0;
+  for (const SubdivisionPiece& piece : r.pieces) {
+    const IntervalBox h = piece.tube.hull();
+    for (std::size_t i : components) m = std::max(m, h[i].ub());
+  }
+  return m;
 }
 
 template <class State>
@@ -134,20 +166,8 @@ void BM_ArchVdpSplit(benchmark::State& st, IntegrationMethod method, double tol,
   sub.threads = threads;
   sub.max_depth = 8;
   sub.accept = [](const Tube& t) { return t.hull()[1].ub() < 2.75; };
-  double y_max = -1.0, pieces = 0.0, attempts = 0.0;
-  bool ok = false;
-  for (auto _ : st) {
-    const SubdividedTube r = integrate_subdivided<State>(reference_fields::VanDerPol{}, p, 7.0, s, sub);
-    ok = r.complete();
-    y_max = -1.0;
-    for (const SubdivisionPiece& piece : r.pieces) y_max = std::max(y_max, piece.tube.hull()[1].ub());
-    pieces = static_cast<double>(r.pieces.size());
-    attempts = static_cast<double>(r.attempts);
-  }
-  st.counters["verified"] = ok ? 1.0 : 0.0;
-  st.counters["width"] = y_max;
-  st.counters["pieces"] = pieces;
-  st.counters["attempts"] = attempts;
+  run_split_case<State>(st, reference_fields::VanDerPol{}, p, 7.0, s, sub,
+                        [](const SubdividedTube& r) { return largest_bound(r, {1}); });
 }
 
 template <class State>
@@ -182,21 +202,8 @@ void BM_ArchCvdp(benchmark::State& st, unsigned threads, double tol) {
     return h[1].ub() < 2.75 && h[3].ub() < 2.75;
   };
   const IntegratorSettings s = arch_settings(IntegrationMethod::kRk4, tol, 64, SymbolCondensation::kQrFrame);
-  bool ok = false;
-  double y_max = -1.0, pieces = 0.0, attempts = 0.0;
-  for (auto _ : st) {
-    const SubdividedTube r = integrate_subdivided<QuadraticForm>(reference_fields::CoupledVanDerPol{}, p, 7.0, s, sub);
-    ok = r.complete();
-    y_max = -1.0;
-    for (const SubdivisionPiece& piece : r.pieces)
-      y_max = std::max({y_max, piece.tube.hull()[1].ub(), piece.tube.hull()[3].ub()});
-    pieces = static_cast<double>(r.pieces.size());
-    attempts = static_cast<double>(r.attempts);
-  }
-  st.counters["verified"] = ok ? 1.0 : 0.0;
-  st.counters["width"] = y_max;
-  st.counters["pieces"] = pieces;
-  st.counters["attempts"] = attempts;
+  run_split_case<QuadraticForm>(st, reference_fields::CoupledVanDerPol{}, p, 7.0, s, sub,
+                                [](const SubdividedTube& r) { return largest_bound(r, {1, 3}); });
 }
 
 // LALO20 W = 0.1 with affine forms, which one enclosure does not get through:
@@ -210,19 +217,8 @@ void BM_ArchLaloSplit(benchmark::State& st, unsigned threads) {
   sub.max_depth = 6;
   sub.accept = [](const Tube& t) { return t.hull()[3].ub() < 5.0; };
   const IntegratorSettings s = arch_settings(IntegrationMethod::kRk4, 1e-5, 512, SymbolCondensation::kQrFrame);
-  bool ok = false;
-  double width = -1.0, pieces = 0.0, attempts = 0.0;
-  for (auto _ : st) {
-    const SubdividedTube r = integrate_subdivided<AffineForm>(reference_fields::LaubLoomis{}, p, 20.0, s, sub);
-    ok = r.complete();
-    width = ok ? r.final_hull()[3].diam() : -1.0;
-    pieces = static_cast<double>(r.pieces.size());
-    attempts = static_cast<double>(r.attempts);
-  }
-  st.counters["verified"] = ok ? 1.0 : 0.0;
-  st.counters["width"] = width;
-  st.counters["pieces"] = pieces;
-  st.counters["attempts"] = attempts;
+  run_split_case<AffineForm>(st, reference_fields::LaubLoomis{}, p, 20.0, s, sub,
+                             [](const SubdividedTube& r) { return r.final_hull()[3].diam(); });
 }
 
 }  // namespace

@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <iostream>
 #include <limits>
+#include <stdexcept>
 #include <map>
 #include <random>
 #include <string>
@@ -26,6 +27,7 @@
 #include "tubewatch/arithmetic/affine_form.hpp"
 #include "tubewatch/arithmetic/affine_vector.hpp"
 
+using tubewatch::AffineTerm;
 using tubewatch::AffineForm;
 using tubewatch::AffineVector;
 using tubewatch::Interval;
@@ -578,4 +580,32 @@ TEST(AffineFormCondense, VectorEnclosuresAsBoxes) {
   const tubewatch::Box<2> b = tubewatch::to_box(a);
   EXPECT_TRUE(box[0].is_subset(b[0]));
   EXPECT_EQ(b[1], Interval(0.0));
+}
+
+// replace_terms_and_error (the QR condensation's building block): the kept terms
+// stay, the added ones follow in order, the error is replaced; ids out of order are
+// a logic error; a non-finite coefficient or a NaN error gives the unbounded form.
+TEST(AffineFormReplaceTerms, KeepsAddsAndRefusesWhatItMust) {
+  NoiseSymbols s;
+  const NoiseSymbolId a = s.fresh(), b = s.fresh(), c = s.fresh(), d = s.fresh();
+  const AffineForm x = AffineForm::with_symbol(1.0, a, 0.5) + AffineForm::with_symbol(0.0, b, 0.25) + Interval(-0.1, 0.1);
+  AffineForm y = x;
+  const std::vector<AffineTerm> added = {{c, 0.125}, {d, 0.0}};
+  y.replace_terms_and_error([&](NoiseSymbolId id) { return id == a; }, added, 0.01);
+  EXPECT_EQ(y.center(), x.center());
+  ASSERT_EQ(y.size(), 2u);
+  EXPECT_EQ(y.coefficient(a), 0.5);
+  EXPECT_EQ(y.coefficient(b), 0.0);
+  EXPECT_EQ(y.coefficient(c), 0.125);
+  EXPECT_EQ(y.error(), 0.01);
+  AffineForm z = x;
+  const std::vector<AffineTerm> backwards = {{a, 1.0}};
+  EXPECT_THROW(z.replace_terms_and_error([](NoiseSymbolId) { return true; }, backwards, 0.0), std::invalid_argument);
+  AffineForm u = x;
+  const std::vector<AffineTerm> infinite = {{c, std::numeric_limits<double>::infinity()}};
+  u.replace_terms_and_error([](NoiseSymbolId) { return true; }, infinite, 0.0);
+  EXPECT_FALSE(u.is_bounded());
+  AffineForm v = x;
+  v.replace_terms_and_error([](NoiseSymbolId) { return true; }, {}, std::numeric_limits<double>::quiet_NaN());
+  EXPECT_FALSE(v.is_bounded());
 }

@@ -366,20 +366,9 @@ class AffineForm {
   template <class Keep>
   void replace_terms_and_error(Keep&& keep, std::span<const AffineTerm> added, double error) {
     if (is_empty()) return;
-    AffineTerm* out = terms_.begin();
-    for (const AffineTerm& t : terms_) {
-      if (keep(t.id)) *out++ = t;
-    }
-    terms_.set_size(static_cast<std::size_t>(out - terms_.begin()));
-    for (const AffineTerm& t : added) {
-      if (t.coef == 0.0) continue;
-      if (terms_.size() > 0 && !(terms_.span().back().id < t.id))
-        throw std::invalid_argument("AffineForm::replace_terms_and_error: ids not increasing");
-      if (!std::isfinite(t.coef)) {
-        *this = entire();
-        return;
-      }
-      terms_.push_back(t);
+    if (!replace_terms(terms_, keep, added)) {
+      *this = entire();
+      return;
     }
     err_ = error >= 0.0 ? error : rounding::kInf;  // NaN -> unbounded
     normalize();

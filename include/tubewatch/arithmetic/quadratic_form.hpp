@@ -326,20 +326,9 @@ class QuadraticForm {
   template <class Keep>
   void replace_terms_and_error(Keep&& keep, std::span<const AffineTerm> added, double error) {
     if (is_empty()) return;
-    AffineTerm* out = lin_.begin();
-    for (const AffineTerm& t : lin_) {
-      if (keep(t.id)) *out++ = t;
-    }
-    lin_.set_size(static_cast<std::size_t>(out - lin_.begin()));
-    for (const AffineTerm& t : added) {
-      if (t.coef == 0.0) continue;
-      if (lin_.size() > 0 && !(lin_.span().back().id < t.id))
-        throw std::invalid_argument("QuadraticForm::replace_terms_and_error: ids not increasing");
-      if (!std::isfinite(t.coef)) {
-        *this = entire();
-        return;
-      }
-      lin_.push_back(t);
+    if (!replace_terms(lin_, keep, added)) {
+      *this = entire();
+      return;
     }
     err_ = error >= 0.0 ? error : rounding::kInf;  // NaN -> unbounded
     drop_cached_range();
