@@ -76,9 +76,7 @@ struct StateArithmetic<AffineForm> {
   /// step: Laub-Loomis grew 100x its first-order width).
   static void finish_step(std::vector<AffineForm>& z, Context& c) {
     if (c.condensation == SymbolCondensation::kQrFrame) {
-      const bool full = std::any_of(z.begin(), z.end(), [&](const AffineForm& x) { return x.size() + 1 > c.max_terms; });
-      if (full) condense_in_qr_frame(z, c.initial_ids, c.symbols);
-      for (auto& x : z) x.name_error_term(c.symbols.fresh());
+      finish_step_in_qr_frame(z, c.initial_ids, c.max_terms, c.symbols);
       return;
     }
     for (auto& x : z) {

@@ -45,6 +45,8 @@
 // the part of the set they describe is untouched and g above is the rest.
 // Cost: a QR of an |A| x m matrix per call (|A| = 7, m ~ 21 on Laub-Loomis): a few
 // microseconds, small beside a step's field evaluations on affine forms.
+#include <algorithm>
+#include <cstddef>
 #include <span>
 #include <vector>
 
@@ -64,5 +66,18 @@ bool condense_in_qr_frame(std::span<AffineForm> z, std::span<const NoiseSymbolId
 /// (the second-order terms are among the kept symbols and stay as they are; a
 /// second-order term with a condensed symbol returns false).
 bool condense_in_qr_frame(std::span<QuadraticForm> z, std::span<const NoiseSymbolId> keep_ids, NoiseSymbols& symbols);
+
+/// The integrator states' step end with SymbolCondensation::kQrFrame
+/// (affine_state.hpp, quadratic_state.hpp): once a component holds max_terms
+/// symbols or more (0: at every step), the QR condensation above; then every
+/// error term left (the frame's own rounding, or this step's errors between
+/// condensations) is named with a fresh symbol, so the flow carries it.
+template <class Form>
+void finish_step_in_qr_frame(std::vector<Form>& z, std::span<const NoiseSymbolId> keep_ids, std::size_t max_terms,
+                             NoiseSymbols& symbols) {
+  const bool full = std::any_of(z.begin(), z.end(), [&](const Form& x) { return x.size() + 1 > max_terms; });
+  if (full) condense_in_qr_frame(std::span<Form>(z), keep_ids, symbols);
+  for (auto& x : z) x.name_error_term(symbols.fresh());
+}
 
 }  // namespace tubewatch

@@ -65,9 +65,7 @@ struct StateArithmetic<QuadraticForm> {
     const NoiseSymbolId primary = c.initial_ids.empty() ? 0 : c.initial_ids.back() + 1;
     if (c.condensation == SymbolCondensation::kQrFrame) {  // as the affine state (affine_state.hpp)
       for (auto& x : z) x.raise_primary_limit(primary);
-      const bool full = std::any_of(z.begin(), z.end(), [&](const QuadraticForm& x) { return x.size() + 1 > c.max_terms; });
-      if (full) condense_in_qr_frame(z, c.initial_ids, c.symbols);
-      for (auto& x : z) x.name_error_term(c.symbols.fresh());
+      finish_step_in_qr_frame(z, c.initial_ids, c.max_terms, c.symbols);
       return;
     }
     for (auto& x : z) {
