@@ -57,6 +57,11 @@ void OpenLoopPropagator::restrict_position(const PositionBox& box) noexcept {
   for (std::size_t i = 0; i < 3; ++i) position_[i] &= box[i];
 }
 
+void OpenLoopPropagator::restrict_velocity(const IntervalVector3& box) noexcept {
+  if (!std::holds_alternative<LagVelocityModel>(model_->dynamics)) return;
+  for (std::size_t i = 0; i < 3; ++i) velocity_[i] &= box[i];
+}
+
 PositionBox OpenLoopPropagator::step(const Interval& dt, const std::array<double, 3>& u) {
   return step(dt, IntervalVector3{Interval(u[0]), Interval(u[1]), Interval(u[2])});
 }

@@ -260,10 +260,7 @@ void ClosedLoopStepper::set_tracker(Branch& br, const TrackerState& tracker) con
 
 void ClosedLoopStepper::reset(const OpenLoopPropagator& start, const PiState<Interval>& pi,
                               const TrackerState& tracker, double t0, std::span<const SentCommand> sent) {
-  if (zono_) {
-    zono_->reset(start.position(), start.velocity(), tracker, t0, sent);
-    return;
-  }
+  if (zono_) zono_->reset(start.position(), start.velocity(), tracker, t0, sent);
   branches_.clear();
   branches_.push_back({start, start.position(), pi, tracker, DelayLine{}});
   set_tracker(branches_.back(), tracker);
@@ -738,7 +735,90 @@ void ClosedLoopStepper::merge_equal_trackers() {
 }
 
 PositionBox ClosedLoopStepper::advance(const Interval& dt, bool allow_switch) {
-  if (zono_) return zono_->advance(dt, allow_switch);
+  PositionBox over = advance_boxes(dt, allow_switch);
+  if (zono_) {
+    const PositionBox z = zono_->advance(dt, allow_switch);
+    couple_with_zonotope();
+    over = meet_or_first(over, z);
+  }
+  return over;
+}
+
+PositionBox ClosedLoopStepper::meet_or_first(const PositionBox& a, const PositionBox& b) {
+  PositionBox m{};
+  for (std::size_t i = 0; i < 3; ++i) {
+    m[i] = a[i] & b[i];
+    if (m[i].is_empty()) return a;
+  }
+  return m;
+}
+
+// The box branches and the zonotope's are two enclosures of the same states, a
+// branch per tracker state in each (both merge equal tracker states). Every true
+// state with tracker state T lies in both engines' branch T, so (i) a branch of
+// one engine whose tracker state the other has not holds no true state and is
+// dropped, (ii) a pair whose position or velocity ranges do not meet holds none
+// either and is dropped, and (iii) each box branch is met with its zonotope
+// branch's ranges (position and velocity: exact intersections). Why: the
+// zonotope keeps the feedback's correlation where boxes wrap, the boxes bound
+// what the zonotope's joins let grow, and the box engine's switch tests then run
+// on the narrower boxes. The zonotope itself is left as it is: meeting it with
+// the boxes (Alamo, Bravo and Camacho's strip intersection, Automatica 2005) was
+// tried and made the tubes wider, since the cut coordinate loses its correlation
+// with the others. If every branch would be dropped (the model contradicted by
+// its own bounds, never for sound engines), nothing is changed: larger sets are
+// still enclosures.
+void ClosedLoopStepper::couple_with_zonotope() {
+  const std::size_t nz = zono_->branches();
+  const std::size_t none = branches_.size();
+  std::vector<std::size_t> box_of(nz, none);
+  std::vector<char> keep_box(branches_.size(), 0);
+  std::size_t pairs = 0;
+  for (std::size_t zb = 0; zb < nz; ++zb) {
+    const TrackerState& t = zono_->tracker(zb);
+    std::size_t bb = 0;
+    while (bb < branches_.size() && !(branches_[bb].tracker == t)) ++bb;
+    if (bb == none) continue;
+    const PositionBox zw = zono_->position_range(zb);
+    const IntervalVector3 zv = zono_->velocity_range(zb);
+    bool empty = false;
+    for (std::size_t i = 0; i < 3; ++i) {
+      empty = empty || (zw[i] & branches_[bb].position[i]).is_empty() ||
+              (zv[i] & branches_[bb].prop.velocity()[i]).is_empty();
+    }
+    if (empty) continue;
+    box_of[zb] = bb;
+    keep_box[bb] = 1;
+    ++pairs;
+  }
+  if (pairs == 0) return;
+  for (std::size_t zb = nz; zb-- > 0;) {
+    const std::size_t bb = box_of[zb];
+    if (bb == none) {
+      zono_->erase_branch(zb);
+      continue;
+    }
+    Branch& br = branches_[bb];
+    const PositionBox zw = zono_->position_range(zb);
+    const IntervalVector3 zv = zono_->velocity_range(zb);
+    IntervalVector3 v = br.prop.velocity();
+    for (std::size_t i = 0; i < 3; ++i) {
+      br.position[i] &= zw[i];
+      v[i] &= zv[i];
+    }
+    br.prop.restrict_position(br.position);
+    br.prop.restrict_velocity(v);
+  }
+  std::size_t out = 0;
+  for (std::size_t bb = 0; bb < branches_.size(); ++bb) {
+    if (!keep_box[bb]) continue;
+    if (out != bb) branches_[out] = std::move(branches_[bb]);
+    ++out;
+  }
+  branches_.erase(branches_.begin() + static_cast<std::ptrdiff_t>(out), branches_.end());
+}
+
+PositionBox ClosedLoopStepper::advance_boxes(const Interval& dt, bool allow_switch) {
   if (allow_switch) {
     switch_waypoints();
     merge_equal_trackers();
@@ -768,19 +848,15 @@ PositionBox ClosedLoopStepper::advance(const Interval& dt, bool allow_switch) {
 }
 
 PositionBox ClosedLoopStepper::hull() const {
-  if (zono_) return zono_->hull();
   PositionBox h = branches_.front().position;
   for (const Branch& b : branches_) h = box_hull(h, b.position);
-  return h;
+  return zono_ ? meet_or_first(h, zono_->hull()) : h;
 }
 
-TrackerState ClosedLoopStepper::branch_tracker(std::size_t b) const {
-  if (zono_) return zono_->tracker(b);
-  return branches_.at(b).tracker;
-}
+TrackerState ClosedLoopStepper::branch_tracker(std::size_t b) const { return branches_.at(b).tracker; }
 
 std::size_t ClosedLoopStepper::drop_finished_branches() {
-  if (zono_) return zono_->drop_finished_branches();
+  if (zono_) zono_->drop_finished_branches();
   if (all_finished()) return 0;
   const std::size_t before = branches_.size();
   std::erase_if(branches_, [](const Branch& b) { return b.tracker.finished; });
@@ -788,7 +864,6 @@ std::size_t ClosedLoopStepper::drop_finished_branches() {
 }
 
 bool ClosedLoopStepper::all_finished() const noexcept {
-  if (zono_) return zono_->all_finished();
   return std::all_of(branches_.begin(), branches_.end(), [](const Branch& b) { return b.tracker.finished; });
 }
 

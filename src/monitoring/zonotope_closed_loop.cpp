@@ -866,6 +866,22 @@ PositionBox ZonotopeClosedLoop::tick(Branch& b, const Interval& dt, const std::v
   return over;
 }
 
+PositionBox ZonotopeClosedLoop::position_range(std::size_t b) const {
+  const Zono& z = branches_.at(b).z;
+  const std::array<double, 3> rw = radius_w(z);
+  PositionBox out{};
+  for (std::size_t i = 0; i < 3; ++i) out[i] = around(z.w[i], rw[i]);
+  return out;
+}
+
+IntervalVector3 ZonotopeClosedLoop::velocity_range(std::size_t b) const {
+  const Zono& z = branches_.at(b).z;
+  const std::array<double, 3> rv = radius_v(z);
+  IntervalVector3 out{};
+  for (std::size_t i = 0; i < 3; ++i) out[i] = around(z.v[i], rv[i]);
+  return out;
+}
+
 PositionBox ZonotopeClosedLoop::hull() const {
   PositionBox h{};
   bool first = true;

@@ -4,6 +4,7 @@
 // corners of) the intervals; the monitor's tubes, open and closed loop, offline
 // and online, must contain the true position at every sample; a wrong model must
 // be caught.
+#include <cstdio>
 #include <gtest/gtest.h>
 
 #include <array>
@@ -330,6 +331,46 @@ TEST(DroneModel, ZonotopeClosedLoopContainsTheTrueFlight) {
     }
   }
   EXPECT_GT(checked, 1500u);
+}
+
+TEST(DroneModel, ZonotopeModeIsInsideTheBoxModeAndNarrower) {
+  // With the zonotope, each box branch is met with the zonotope branch of the same
+  // way point state at every tick (ClosedLoopStepper::couple_with_zonotope). The
+  // box engine is inclusion-isotone (interval arithmetic, hulls, intersections,
+  // switch tests that only pass more often on wider boxes), so every box of the
+  // coupled tube lies in the box engine's own box at the same step.
+  const UncertainModel m = drone_model();
+  MonitorSettings st;
+  st.mode = MonitorMode::kClosedLoop;
+  st.stride = 37;
+  st.sensor_box_m = 0.005;
+  st.keep_steps = true;
+  const TrueFlight f = fly_model(m, 301, true, 0.0025, 500);
+  const HorizonResult boxes = monitor_horizon(f.log, open_scene(), m, st, 3.0);
+  st.closed_loop.zonotope = true;
+  const HorizonResult both = monitor_horizon(f.log, open_scene(), m, st, 3.0);
+  ASSERT_EQ(boxes.tubes.size(), both.tubes.size());
+  double sum_boxes = 0.0, sum_both = 0.0;
+  std::size_t steps = 0;
+  for (std::size_t k = 0; k < boxes.tubes.size(); ++k) {
+    const auto& a = boxes.tubes[k].steps;
+    const auto& b = both.tubes[k].steps;
+    ASSERT_EQ(a.size(), b.size()) << k;
+    for (std::size_t j = 0; j < a.size(); ++j) {
+      for (std::size_t i = 0; i < 3; ++i) {
+        EXPECT_TRUE(b[j].at_end[i].is_subset(a[j].at_end[i])) << "tube " << k << " step " << j << " axis " << i;
+        EXPECT_TRUE(b[j].over_step[i].is_subset(a[j].over_step[i])) << "tube " << k << " step " << j << " axis " << i;
+        sum_boxes += a[j].at_end[i].diam();
+        sum_both += b[j].at_end[i].diam();
+      }
+      ++steps;
+    }
+  }
+  EXPECT_GT(steps, 1000u);
+  // Narrower on the whole (measured 2026-12-22: the ratio printed below).
+  std::printf("zonotope mode / box mode, mean side at 3 s: %.4f\n", sum_both / sum_boxes);
+  EXPECT_LT(sum_both, 0.98 * sum_boxes);
+  EXPECT_EQ(both.scores.inclusions, both.scores.comparisons);
 }
 
 TEST(DroneModel, AWrongModelIsCaught) {

@@ -95,6 +95,9 @@ class OpenLoopPropagator {
   /// boxes). The affine model with constant parameters recomputes its position
   /// from the start at every step, so there only position() is narrowed.
   void restrict_position(const PositionBox& box) noexcept;
+  /// Lag model: intersect the velocity enclosure with `box`, a set known to hold
+  /// the true velocity (another sound enclosure of the same state). Exact.
+  void restrict_velocity(const IntervalVector3& box) noexcept;
   /// Lag model: the velocity enclosure at the current time (affine: empty meaning).
   const IntervalVector3& velocity() const noexcept { return velocity_; }
 

@@ -147,10 +147,10 @@ class ClosedLoopStepper {
 
   /// The hull of every branch's position box (an enclosure of the position now).
   PositionBox hull() const;
-  std::size_t branches() const noexcept { return zono_ ? zono_->branches() : branches_.size(); }
-  /// Branch b's position box and tracker state (b < branches(); the box stepper:
-  /// with the zonotope engine, the hull and the first branch's state).
-  PositionBox branch_position(std::size_t b) const { return zono_ ? zono_->hull() : branches_.at(b).position; }
+  std::size_t branches() const noexcept { return branches_.size(); }
+  /// Branch b's position box and tracker state (b < branches(); with the
+  /// zonotope, the box met with the zonotope's branch of the same state).
+  PositionBox branch_position(std::size_t b) const { return branches_.at(b).position; }
   TrackerState branch_tracker(std::size_t b) const;
   /// True when every branch has reached the goal (the flight is over in all of them).
   bool all_finished() const noexcept;
@@ -205,6 +205,12 @@ class ClosedLoopStepper {
   /// True when tick_monotone applies to this period (all branches alike).
   bool monotone_period(const Interval& dt) const;
   TUBEWATCH_FMA_CLONES void switch_waypoints();
+  /// The box engine's tick (every branch), without the zonotope.
+  PositionBox advance_boxes(const Interval& dt, bool allow_switch);
+  /// With the zonotope: each engine's branches met with the other's (.cpp: why sound).
+  void couple_with_zonotope();
+  /// a & b per axis, or a when that is empty on some axis.
+  static PositionBox meet_or_first(const PositionBox& a, const PositionBox& b);
   void merge_equal_trackers();
 
   const UncertainModel* model_;

@@ -114,6 +114,16 @@
 // the set's spread (a fresh term each tick: tau's +-17-47 % above all), the many
 // way point branches of a route with 0.25 m spacing, and the run time (1 ms a
 // tick; boxes: a microsecond).
+// Since 2026-12-22 ClosedLoopStepper runs it beside the box engine and meets each
+// box branch with this engine's branch of the same way point state at every tick
+// (couple_with_zonotope), so the zonotope mode is never wider than the boxes.
+// Where it still diverges is in the switched branches: the joins of the copies a
+// branch near its target makes at every tick (their rings differ by the targets'
+// step through saturation slopes that differ too, and each join adds the half
+// differences of every shared generator), then the copies' own switches, each
+// stage 2-4x wider than the one before (command.txt, midpoint airframe, point
+// latency, 1 mm: a 3 s tube's branches reach v spreads of 0.3, 0.6, 1.8, 2.8 m/s
+// where the box branches stay at 0.27 m/s).
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -163,6 +173,11 @@ class ZonotopeClosedLoop {
     }
     return true;
   }
+  /// Branch b's ranges of position and velocity (outward).
+  PositionBox position_range(std::size_t b) const;
+  IntervalVector3 velocity_range(std::size_t b) const;
+  /// Removes branch b (ClosedLoopStepper: the box engine proved it holds no state).
+  void erase_branch(std::size_t b) { branches_.erase(branches_.begin() + static_cast<std::ptrdiff_t>(b)); }
   /// The generators of the largest branch.
   std::size_t generators() const noexcept {
     std::size_t g = 0;
