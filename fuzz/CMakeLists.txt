@@ -21,10 +21,11 @@ set(tw_fuzz_libs_tello_state tubewatch_tello)
 set(tw_fuzz_libs_ulog tubewatch_io)
 if(TUBEWATCH_ROS)
   #   fuzz_rosbag     ROS 1 bag         read_flight_bag      ros/include/tubewatch_ros/flight_bag.hpp
-  # (scripts/fuzz.sh --ros). No long job: it finds an out-of-memory inside
-  # Debian's rosbag within seconds (fuzz/fuzz_rosbag.cpp says which), still open.
+  # (scripts/fuzz.sh --ros). Its findings are fixed (fuzz/fuzz_rosbag.cpp says
+  # which). No 10^7 long job: rosbag's API reads files only, so each input is a
+  # file written and a bag opened, about 300 executions a second (10^7: 9 hours).
   list(APPEND tw_fuzz_targets rosbag)
-  set(tw_fuzz_libs_rosbag tubewatch_ros)
+  set(tw_fuzz_libs_rosbag tubewatch_ros_bag)
 endif()
 
 foreach(t IN LISTS tw_fuzz_targets)

@@ -42,14 +42,18 @@ target_include_directories(tubewatch_ros_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/i
 target_include_directories(tubewatch_ros_io SYSTEM PUBLIC ${TW_ROS_INCLUDE_DIRS})
 target_link_libraries(tubewatch_ros_io PUBLIC tubewatch_core ${TW_ROS_LIBRARIES})
 
+# The bag <-> FlightLog reader and writer alone (C++20, over tubewatch_io): what
+# fuzz_rosbag links, so that the fuzz build does not compile the whole library.
+add_library(tubewatch_ros_bag STATIC src/flight_bag.cpp)
+target_link_libraries(tubewatch_ros_bag PUBLIC tubewatch_io tubewatch_ros_io)
+
 add_library(tubewatch_ros STATIC
-  src/flight_bag.cpp
   src/tube_boxes.cpp
   src/tube_predictor.cpp
   src/node_core.cpp
   src/node_facade.cpp
   src/tello_driver.cpp)
-target_link_libraries(tubewatch_ros PUBLIC tubewatch tubewatch_tello tubewatch_ros_io)
+target_link_libraries(tubewatch_ros PUBLIC tubewatch tubewatch_tello tubewatch_ros_bag tubewatch_ros_io)
 
 # The command-line program for bags (C++20; the core `tubewatch` program does not link ROS).
 add_executable(tubewatch_ros_cli apps/tubewatch_ros.cpp)

@@ -10,6 +10,8 @@
 #             a missing one means setup-debian.sh misses something it links
 #   ros       bash scripts/test-ros.sh          ROS 1 from Debian, the `ros` tests
 #   sanitize  bash scripts/test.sh --sanitize   the tests under ASan + UBSan
+#   fuzz      bash scripts/fuzz.sh --ros        every parser's libFuzzer target for 60 s
+#             (ASan + UBSan, 2 at a time); a crash, leak, timeout or OOM fails CI
 # then prints the wall and CPU time of each phase (debootstrap included) and the
 # total (CPU near twice the wall in a build phase: the 2 cores were ours).
 #
@@ -323,3 +325,4 @@ phase test        in_root "bash scripts/test.sh"
 phase anchors     check_anchors
 phase ros         in_root "bash scripts/test-ros.sh"
 phase sanitize    in_root "bash scripts/test.sh --sanitize"
+phase fuzz        in_root "bash scripts/fuzz.sh --ros --build-jobs 2"

@@ -73,11 +73,12 @@ if [[ $build -eq 1 ]]; then
     bash scripts/setup-debian.sh --fuzz
   fi
   mkdir -p "$build_dir"
-  # -O1 -g: libFuzzer's usual trade-off (fast enough, exact stack traces); no
-  # -DNDEBUG, so an assert() reached by an input is a finding too.
+  # -O1 and line tables: libFuzzer's usual trade-off (fast enough, stack traces
+  # with files and lines; full -g only adds variables, and compile time in CI);
+  # no -DNDEBUG, so an assert() reached by an input is a finding too.
   CC=clang CXX=clang++ cmake -S . -B "$build_dir" -DTUBEWATCH_FUZZ=ON \
     -DTUBEWATCH_BUILD_TESTS=OFF -DTUBEWATCH_BUILD_BENCH=OFF \
-    -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g" "${ros_opts[@]}" \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only" "${ros_opts[@]}" \
     >"$build_dir/fuzz-configure.log" 2>&1 || { cat "$build_dir/fuzz-configure.log" >&2; exit 1; }
   build_targets=()
   for t in "${targets[@]}"; do build_targets+=("fuzz_$t"); done
