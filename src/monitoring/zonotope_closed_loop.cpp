@@ -866,20 +866,21 @@ PositionBox ZonotopeClosedLoop::tick(Branch& b, const Interval& dt, const std::v
   return over;
 }
 
+namespace {
+// The box c +- r, outward (r is already rounded up).
+std::array<Interval, 3> box_of(const std::array<double, 3>& c, const std::array<double, 3>& r) noexcept {
+  return {around(c[0], r[0]), around(c[1], r[1]), around(c[2], r[2])};
+}
+}  // namespace
+
 PositionBox ZonotopeClosedLoop::position_range(std::size_t b) const {
   const Zono& z = branches_.at(b).z;
-  const std::array<double, 3> rw = radius_w(z);
-  PositionBox out{};
-  for (std::size_t i = 0; i < 3; ++i) out[i] = around(z.w[i], rw[i]);
-  return out;
+  return box_of(z.w, radius_w(z));
 }
 
 IntervalVector3 ZonotopeClosedLoop::velocity_range(std::size_t b) const {
   const Zono& z = branches_.at(b).z;
-  const std::array<double, 3> rv = radius_v(z);
-  IntervalVector3 out{};
-  for (std::size_t i = 0; i < 3; ++i) out[i] = around(z.v[i], rv[i]);
-  return out;
+  return box_of(z.v, radius_v(z));
 }
 
 PositionBox ZonotopeClosedLoop::hull() const {
