@@ -9,6 +9,7 @@
 #include "command.hpp"
 #include "tubewatch/certification/certificate_file.hpp"
 #include "tubewatch/certification/flight_certificate.hpp"
+#include "tubewatch/certification/path_repair.hpp"
 #include "tubewatch/core/error.hpp"
 #include "tubewatch/models/model_file.hpp"
 #include "tubewatch/io/path_csv.hpp"
@@ -39,6 +40,8 @@ struct PlanOptions {
   std::string certificate;
   std::optional<double> sensor_box;
   bool zonotope = false;
+  bool repair = false;
+  RepairSettings repair_settings;
   PiSettings pi;
 };
 
@@ -80,13 +83,26 @@ void run_plan(const PlanOptions& o) {
   CertificateSettings cs;
   const PiSettings pi = o.pi;
   std::string model_name;
+  std::size_t repair_edits = 0, certifications = 1;
+  double repair_s = 0.0;
+  if (o.repair && !o.certify) throw SettingError("plan --repair needs --certify");
   if (o.certify) {
     if (o.model.empty()) throw SettingError("plan --certify needs --model (a preset or a model YAML)");
     const UncertainModel model = model_by_name(o.model);
     model_name = model.name.empty() ? o.model : model.name;
     cs.sensor_box_m = o.sensor_box;
     cs.zonotope = o.zonotope;
-    cert = certify_flight(scene, model, pi, path, cs);
+    if (o.repair) {
+      const auto repair_t0 = std::chrono::steady_clock::now();
+      RepairResult rr = repair_and_certify(scene, model, pi, path, cs, o.repair_settings);
+      repair_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - repair_t0).count();
+      path = std::move(rr.path);
+      cert = std::move(rr.certificate);
+      repair_edits = rr.edits;
+      certifications = rr.certifications;
+    } else {
+      cert = certify_flight(scene, model, pi, path, cs);
+    }
   }
   write_path_csv(o.out, path);
   if (!o.tree.empty()) write_tree_csv(o.tree, r.tree_nodes, r.tree_parents);
@@ -113,6 +129,11 @@ void run_plan(const PlanOptions& o) {
       if (cert->certified) j["flight_time_s"] = cert->flight_time_s;
       if (std::isfinite(cert->clearance_m)) j["clearance_m"] = cert->clearance_m;
       j["max_branches"] = cert->max_branches_seen;
+      if (o.repair) {
+        j["repair_edits"] = repair_edits;
+        j["certifications"] = certifications;
+        j["repair_time_s"] = repair_s;
+      }
       if (!o.certificate.empty()) j["certificate"] = o.certificate;
     }
     std::cout << j.dump(2) << '\n';
@@ -172,6 +193,12 @@ const Registration register_plan{{20, "plan", "Plan a collision-free path with R
                               ->capture_default_str();
                           sub.add_option("--spacing", o->pi.intermediate_spacing,
                                          "Intermediate target spacing (m, 0: none) for --certify")
+                              ->capture_default_str();
+                          sub.add_flag("--repair", o->repair,
+                                       "With --certify: where the certificate fails on an obstacle, move or add way "
+                                       "points locally until it passes (certification/path_repair.hpp)");
+                          sub.add_option("--repair-edits", o->repair_settings.max_edits,
+                                         "Edits the repair keeps at most")
                               ->capture_default_str();
                           sub.add_flag("--zonotope", o->zonotope,
                                        "Certify with the zonotope closed-loop set (drone model, ki = 0)");

@@ -14,6 +14,8 @@
 #include "support/shared_data.hpp"
 #include "tubewatch/certification/certificate_file.hpp"
 #include "tubewatch/certification/flight_certificate.hpp"
+#include "tubewatch/certification/path_repair.hpp"
+#include "tubewatch/scene/scene_checker.hpp"
 #include "tubewatch/control/pi_controller.hpp"
 #include "tubewatch/control/waypoint_tracker.hpp"
 #include "tubewatch/core/error.hpp"
@@ -277,6 +279,76 @@ TEST(CertificateFile, MalformedFilesAreClearErrors) {
   expect_error(R"({"format": "tubewatch-certificate-1", "certified": true})", "path");
   expect_error(R"({"format": "tubewatch-certificate-1", "certified": true, "path": [[0,0,1],[1,0,"x"]]})", "path[1]");
   std::filesystem::remove(file);
+}
+
+// --- Certified repair (path_repair.hpp) -------------------------------------
+
+// The hall with a post beside the straight flight: the path clears the inflated
+// post by 8 mm, the tube does not (the heading offset alone turns the flight
+// sideways before the feedback corrects it).
+Scene hall_with_a_post_beside() {
+  Scene s = hall();
+  s.obstacles.push_back({"post", {{0.5, 0.13, 0.0}, {0.7, 0.33, 3.0}}, std::nullopt});
+  return s;
+}
+
+// The midpoint airframe with a small disturbance (+-1 mm/s^2) and a 1 mm sensor
+// box: tubes narrow enough for a detour of a few decimetres to matter.
+UncertainModel narrow_model() {
+  UncertainModel m = airframe_at_midpoints();
+  for (auto& d : std::get<LagVelocityModel>(m.dynamics).beta_v) d = Interval(-0.001, 0.001);
+  m.sensor_box_m = 0.001;
+  return m;
+}
+
+TEST(PathRepair, MovesTheFlightAwayFromAPostBesideItAndCertifies) {
+  const Scene scene = hall_with_a_post_beside();
+  const UncertainModel m = narrow_model();
+  const FlightCertificate plain = certify_flight(scene, m, controller(), kPath, zonotope_settings());
+  ASSERT_FALSE(plain.certified);
+  ASSERT_TRUE(plain.failed_obstacle.has_value());
+  EXPECT_EQ(scene.obstacles.at(*plain.failed_obstacle).name, "post");
+
+  const RepairResult r = repair_and_certify(scene, m, controller(), kPath, zonotope_settings());
+  std::printf("repair: %zu edits, %zu certifications, %zu way points, clearance %.3f m\n", r.edits,
+              r.certifications, r.path.size(), r.certificate.clearance_m);
+  ASSERT_TRUE(r.certificate.certified) << r.certificate.reason;
+  EXPECT_GE(r.edits, 1u);
+  EXPECT_EQ(r.path.front(), kPath.front());
+  EXPECT_EQ(r.path.back(), kPath.back());
+  const CollisionChecker free = make_collision_checker(scene);
+  for (std::size_t i = 0; i + 1 < r.path.size(); ++i) EXPECT_TRUE(free.is_free(r.path[i], r.path[i + 1])) << i;
+  // The certificate is certify_flight's own on the returned path: recomputed here.
+  const FlightCertificate again = certify_flight(scene, m, controller(), r.path, zonotope_settings());
+  EXPECT_TRUE(again.certified) << again.reason;
+  EXPECT_EQ(again.steps.size(), r.certificate.steps.size());
+  EXPECT_GT(again.clearance_m, 0.0);
+  // The oracle: sampled flights of the model on the repaired path stay in its
+  // certificate, reach the goal, and never come within the inflation of the post.
+  std::mt19937_64 rng(19);
+  const AlignedBox post = scene.inflated(scene.obstacles.size() - 1);
+  for (int n = 0; n < 40; ++n) {
+    const SampledFlight f = sample_flight(m, controller(), r.certificate, rng);
+    EXPECT_EQ(escapes(r.certificate, f), 0u) << "flight " << n;
+    EXPECT_LT(f.at_tick.size(), r.certificate.steps.size()) << "flight " << n;
+    for (const auto& w : f.at_tick) {
+      EXPECT_FALSE(post.contains({static_cast<double>(w[0]), static_cast<double>(w[1]), static_cast<double>(w[2])}));
+    }
+  }
+}
+
+TEST(PathRepair, LeavesAFlightItCannotHelpAsItWasWithTheReason) {
+  // The identified intervals: the tube grows until it meets the pillar whatever
+  // the way points (docs/certification.md); the repair stops at a local minimum
+  // and returns a refusal with its reason, never a certificate.
+  const UncertainModel m = load_model(std::string(TUBEWATCH_SOURCE_DIR) + "/examples/models/tello-u2is-drone.yaml");
+  RepairSettings rs;
+  rs.max_edits = 3;
+  const RepairResult r = repair_and_certify(hall(), m, controller(), kPath, CertificateSettings{}, rs);
+  EXPECT_FALSE(r.certificate.certified);
+  EXPECT_FALSE(r.certificate.reason.empty());
+  EXPECT_LE(r.edits, 3u);
+  EXPECT_GE(r.certifications, 1u);
 }
 
 }  // namespace

@@ -186,5 +186,51 @@ TEST(CliPlan, CertifiesAndTheMonitorReChecksTheCertificate) {
   EXPECT_NE(run_cli("plan --certify --out '" + out.string() + "'").status, 0);
 }
 
+TEST(CliPlan, RepairsAFlightBesideAPostAndTheMonitorConfirmsIt) {
+  // certification/path_repair.hpp through the CLI: a post 8 mm beside the straight
+  // flight (inflated), a narrow model (the midpoint airframe, +-1 mm/s^2, 1 mm).
+  const fs::path d = temp_dir();
+  const fs::path scene = d / "hall-post.yaml", model = d / "narrow.yaml", out = d / "repaired.csv",
+                 cert = d / "repaired.json", straight = d / "straight.csv";
+  std::ofstream(scene) << "arena: {min: [-5, -5, 0], max: [5, 5, 3]}\n"
+                          "obstacles: [{name: pillar, min: [1.5, 1.0, 0], max: [2.0, 1.5, 3]},\n"
+                          "            {name: post, min: [0.5, 0.13, 0], max: [0.7, 0.33, 3]}]\n"
+                          "inflation: 0.12168\nstart: [0, 0, 1]\ngoal: [1.2, 0, 1]\n";
+  UncertainModel m = load_model(fs::path(TUBEWATCH_SOURCE_DIR) / "examples/models/tello-u2is-drone.yaml");
+  LagVelocityModel& l = std::get<LagVelocityModel>(m.dynamics);
+  for (std::size_t i = 0; i < 3; ++i) {
+    l.k[i] = Interval(l.k[i].mid());
+    l.tau[i] = Interval(l.tau[i].mid());
+    l.beta_v[i] = Interval(-0.001, 0.001);
+  }
+  l.latency = Interval(l.latency.mid());
+  l.heading = Interval(l.heading.mid());
+  m.sensor_box_m = 0.001;
+  save_model(m, model);
+  std::ofstream(straight) << "x,y,z\n0,0,1\n1.2,0,1\n";
+  const std::string base = "plan --scene '" + scene.string() + "' --path '" + straight.string() +
+                           "' --spacing 0 --out '" + out.string() + "' --json --certify --zonotope --model '" +
+                           model.string() + "'";
+  CliRun r = run_cli(base);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_FALSE(nlohmann::json::parse(r.out)["certified"].get<bool>());
+  r = run_cli(base + " --repair --certificate '" + cert.string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["certified"].get<bool>()) << r.out;
+  EXPECT_GE(j["repair_edits"].get<int>(), 1);
+  EXPECT_GT(j["certifications"].get<int>(), 1);
+  EXPECT_GT(j["clearance_m"].get<double>(), 0.0);
+  EXPECT_EQ(read_path_csv(out).size(), j["waypoints"].get<std::size_t>());
+  EXPECT_GT(read_path_csv(out).size(), 2u);
+  // The re-check recomputes the repaired flight's tube from the file alone.
+  r = run_cli("monitor --certificate '" + cert.string() + "' --scene '" + scene.string() + "' --model '" +
+              model.string() + "'");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("certificate confirmed"), std::string::npos) << r.out;
+  // --repair without --certify is an error.
+  EXPECT_NE(run_cli("plan --repair --out '" + out.string() + "'").status, 0);
+}
+
 }  // namespace
 }  // namespace tubewatch
