@@ -128,14 +128,9 @@ namespace {
 // `plan --certify` (issue 15): the summary's fields, the certificate file, and
 // `monitor --certificate` re-checking it under the model it was made with (confirmed)
 // and under another one (refused, non-zero exit).
-TEST(CliPlan, CertifiesAndTheMonitorReChecksTheCertificate) {
-  const fs::path d = temp_dir();
-  const fs::path scene = d / "hall.yaml", model = d / "midpoints.yaml", out = d / "certified.csv",
-                 cert = d / "certificate.json";
-  std::ofstream(scene) << "arena: {min: [-5, -5, 0], max: [5, 5, 3]}\n"
-                          "obstacles: [{name: pillar, min: [1.5, 1.0, 0], max: [2.0, 1.5, 3]}]\n"
-                          "inflation: 0.12168\nstart: [0, 0, 1]\ngoal: [1.2, 0, 1]\n";
-  // The model identified on command.txt with its airframe at the midpoints.
+// The model identified on command.txt with its airframe (k, tau, latency,
+// heading) at the intervals' midpoints.
+UncertainModel airframe_at_midpoints() {
   UncertainModel m = load_model(fs::path(TUBEWATCH_SOURCE_DIR) / "examples/models/tello-u2is-drone.yaml");
   LagVelocityModel& l = std::get<LagVelocityModel>(m.dynamics);
   for (std::size_t i = 0; i < 3; ++i) {
@@ -144,7 +139,17 @@ TEST(CliPlan, CertifiesAndTheMonitorReChecksTheCertificate) {
   }
   l.latency = Interval(l.latency.mid());
   l.heading = Interval(l.heading.mid());
-  save_model(m, model);
+  return m;
+}
+
+TEST(CliPlan, CertifiesAndTheMonitorReChecksTheCertificate) {
+  const fs::path d = temp_dir();
+  const fs::path scene = d / "hall.yaml", model = d / "midpoints.yaml", out = d / "certified.csv",
+                 cert = d / "certificate.json";
+  std::ofstream(scene) << "arena: {min: [-5, -5, 0], max: [5, 5, 3]}\n"
+                          "obstacles: [{name: pillar, min: [1.5, 1.0, 0], max: [2.0, 1.5, 3]}]\n"
+                          "inflation: 0.12168\nstart: [0, 0, 1]\ngoal: [1.2, 0, 1]\n";
+  save_model(airframe_at_midpoints(), model);
   const std::string plan = "plan --scene '" + scene.string() + "' --seed 1 --shortcut --spacing 0 --out '" +
                            out.string() + "' --json --certify --zonotope --model '" + model.string() + "'";
   CliRun r = run_cli(plan + " --certificate '" + cert.string() + "'");
@@ -196,15 +201,8 @@ TEST(CliPlan, RepairsAFlightBesideAPostAndTheMonitorConfirmsIt) {
                           "obstacles: [{name: pillar, min: [1.5, 1.0, 0], max: [2.0, 1.5, 3]},\n"
                           "            {name: post, min: [0.5, 0.13, 0], max: [0.7, 0.33, 3]}]\n"
                           "inflation: 0.12168\nstart: [0, 0, 1]\ngoal: [1.2, 0, 1]\n";
-  UncertainModel m = load_model(fs::path(TUBEWATCH_SOURCE_DIR) / "examples/models/tello-u2is-drone.yaml");
-  LagVelocityModel& l = std::get<LagVelocityModel>(m.dynamics);
-  for (std::size_t i = 0; i < 3; ++i) {
-    l.k[i] = Interval(l.k[i].mid());
-    l.tau[i] = Interval(l.tau[i].mid());
-    l.beta_v[i] = Interval(-0.001, 0.001);
-  }
-  l.latency = Interval(l.latency.mid());
-  l.heading = Interval(l.heading.mid());
+  UncertainModel m = airframe_at_midpoints();
+  for (Interval& b : std::get<LagVelocityModel>(m.dynamics).beta_v) b = Interval(-0.001, 0.001);
   m.sensor_box_m = 0.001;
   save_model(m, model);
   std::ofstream(straight) << "x,y,z\n0,0,1\n1.2,0,1\n";
