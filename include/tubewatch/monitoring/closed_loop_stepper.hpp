@@ -140,7 +140,9 @@ class ClosedLoopStepper {
   /// One control period of length [dt] (steps 1-4 of the file comment). Returns an
   /// enclosure of the positions over the whole period; hull() is then the
   /// enclosure at its end. Throws ValidationError when the branches exceed
-  /// max_branches. No allocation. allow_switch = false skips steps 1-2: for the
+  /// max_branches. No allocation with boxes (the zonotope allocates; with it each
+  /// box branch is met with the zonotope's, couple_with_zonotope). allow_switch =
+  /// false skips steps 1-2: for the
   /// first tick of a tube started from a logged sample, whose way point is the
   /// one the controller already chose at that loop (at most one switch per loop).
   PositionBox advance(const Interval& dt, bool allow_switch = true);
