@@ -12,9 +12,7 @@
 namespace tubewatch {
 namespace {
 
-Vec3 centre_of(const PositionBox& b) {
-  return {0.5 * (b[0].lb() + b[0].ub()), 0.5 * (b[1].lb() + b[1].ub()), 0.5 * (b[2].lb() + b[2].ub())};
-}
+Vec3 centre_of(const PositionBox& b) { return {b[0].mid(), b[1].mid(), b[2].mid()}; }
 
 Vec3 nearest_in(const AlignedBox& box, Vec3 p) {
   return {std::clamp(p.x, box.min.x, box.max.x), std::clamp(p.y, box.min.y, box.max.y),

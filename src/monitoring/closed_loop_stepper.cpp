@@ -773,14 +773,16 @@ void ClosedLoopStepper::couple_with_zonotope() {
   const std::size_t none = branches_.size();
   std::vector<std::size_t> box_of(nz, none);
   std::vector<char> keep_box(branches_.size(), 0);
+  std::vector<PositionBox> zw_of(nz);
+  std::vector<IntervalVector3> zv_of(nz);
   std::size_t pairs = 0;
   for (std::size_t zb = 0; zb < nz; ++zb) {
     const TrackerState& t = zono_->tracker(zb);
     std::size_t bb = 0;
     while (bb < branches_.size() && !(branches_[bb].tracker == t)) ++bb;
     if (bb == none) continue;
-    const PositionBox zw = zono_->position_range(zb);
-    const IntervalVector3 zv = zono_->velocity_range(zb);
+    const PositionBox& zw = zw_of[zb] = zono_->position_range(zb);
+    const IntervalVector3& zv = zv_of[zb] = zono_->velocity_range(zb);
     bool empty = false;
     for (std::size_t i = 0; i < 3; ++i) {
       empty = empty || (zw[i] & branches_[bb].position[i]).is_empty() ||
@@ -799,12 +801,10 @@ void ClosedLoopStepper::couple_with_zonotope() {
       continue;
     }
     Branch& br = branches_[bb];
-    const PositionBox zw = zono_->position_range(zb);
-    const IntervalVector3 zv = zono_->velocity_range(zb);
     IntervalVector3 v = br.prop.velocity();
     for (std::size_t i = 0; i < 3; ++i) {
-      br.position[i] &= zw[i];
-      v[i] &= zv[i];
+      br.position[i] &= zw_of[zb][i];
+      v[i] &= zv_of[zb][i];
     }
     br.prop.restrict_position(br.position);
     br.prop.restrict_velocity(v);
@@ -848,9 +848,12 @@ PositionBox ClosedLoopStepper::advance_boxes(const Interval& dt, bool allow_swit
 }
 
 PositionBox ClosedLoopStepper::hull() const {
+  // With the zonotope, each box branch was met with its zonotope branch at the
+  // tick's end (couple_with_zonotope): their hull is already inside the
+  // zonotope's.
   PositionBox h = branches_.front().position;
   for (const Branch& b : branches_) h = box_hull(h, b.position);
-  return zono_ ? meet_or_first(h, zono_->hull()) : h;
+  return h;
 }
 
 TrackerState ClosedLoopStepper::branch_tracker(std::size_t b) const { return branches_.at(b).tracker; }
