@@ -40,7 +40,12 @@ set_target_properties(tubewatch_ros_io PROPERTIES CXX_STANDARD 17)
 target_include_directories(tubewatch_ros_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # ROS headers are not -Wpedantic clean: SYSTEM keeps their warnings out of ours.
 target_include_directories(tubewatch_ros_io SYSTEM PUBLIC ${TW_ROS_INCLUDE_DIRS})
-target_link_libraries(tubewatch_ros_io PUBLIC tubewatch_core ${TW_ROS_LIBRARIES})
+# bag_structure.cpp decompresses chunks with the libraries rosbag uses (bz2, roslz4).
+find_package(BZip2 REQUIRED)
+find_path(TW_ROSLZ4_INCLUDE_DIR roslz4/lz4s.h REQUIRED)
+find_library(TW_ROSLZ4_LIBRARY roslz4 REQUIRED)
+target_include_directories(tubewatch_ros_io SYSTEM PRIVATE ${TW_ROSLZ4_INCLUDE_DIR})
+target_link_libraries(tubewatch_ros_io PUBLIC tubewatch_core ${TW_ROS_LIBRARIES} BZip2::BZip2 ${TW_ROSLZ4_LIBRARY})
 
 # The bag <-> FlightLog reader and writer alone (C++20, over tubewatch_io): what
 # fuzz_rosbag links, so that the fuzz build does not compile the whole library.

@@ -27,6 +27,7 @@ packages=(
 )
 ros_packages=(                           # ROS 1 (ros_comm 1.15) as Debian 12 ships it
   libroscpp-dev librosbag-dev librosbag-storage-dev        # C++: roscpp, rosbag's C++ API
+  libbz2-dev libroslz4-dev                 # bag_structure.cpp decompresses chunks to check them
   libstd-msgs-dev libgeometry-msgs-dev libnav-msgs-dev libvisualization-msgs-dev
   ros-base-dev ros-message-generation
   ros-core rosbash                         # rosmaster, rosout, rosrun (rosbag play/record)

@@ -10,6 +10,10 @@
 #include <string>
 #include <vector>
 
+#include <bzlib.h>
+#include <roslz4/lz4s.h>
+
+#include "tubewatch/core/bad_input.hpp"
 #include "tubewatch/core/error.hpp"
 
 namespace tubewatch::rosbridge {
@@ -18,6 +22,24 @@ namespace {
 constexpr char kMagic[] = "#ROSBAG V2.0\n";
 constexpr std::uint64_t kMagicBytes = sizeof(kMagic) - 1;
 
+// Where the walker reads: the file, or a compressed chunk's decompressed bytes
+// (then `at` is an offset in them; an error names the chunk's byte in the file).
+struct Bytes {
+  std::ifstream* file = nullptr;
+  const std::string* memory = nullptr;
+  std::uint64_t chunk_at = 0;  // the chunk record's position in the file, for memory
+  bool read(std::uint64_t at, char* out, std::uint64_t n) const {
+    if (memory) {
+      if (at > memory->size() || n > memory->size() - at) return false;
+      std::memcpy(out, memory->data() + at, n);
+      return true;
+    }
+    file->clear();
+    file->seekg(static_cast<std::streamoff>(at));
+    return static_cast<bool>(file->read(out, static_cast<std::streamsize>(n)));
+  }
+};
+
 class Walker {
  public:
   explicit Walker(const std::string& path) : path_(path), in_(path, std::ios::binary) {
@@ -25,6 +47,7 @@ class Walker {
     in_.seekg(0, std::ios::end);
     size_ = static_cast<std::uint64_t>(in_.tellg());
     in_.seekg(0);
+    src_.file = &in_;
   }
 
   void run() {
@@ -49,14 +72,16 @@ class Walker {
 
  private:
   [[noreturn]] void fail(std::uint64_t at, const std::string& what) const {
+    if (src_.memory) {
+      throw InputError({path_, 0, "byte " + std::to_string(src_.chunk_at)},
+                       "compressed chunk, byte " + std::to_string(at) + " decompressed: " + what);
+    }
     throw InputError({path_, 0, "byte " + std::to_string(at)}, what);
   }
 
   std::uint32_t u32_at(std::uint64_t at) {
     unsigned char b[4];
-    in_.clear();
-    in_.seekg(static_cast<std::streamoff>(at));
-    if (!in_.read(reinterpret_cast<char*>(b), 4)) fail(at, "cannot read a length field");
+    if (!src_.read(at, reinterpret_cast<char*>(b), 4)) fail(at, "cannot read a length field");
     return static_cast<std::uint32_t>(b[0]) | static_cast<std::uint32_t>(b[1]) << 8 |
            static_cast<std::uint32_t>(b[2]) << 16 | static_cast<std::uint32_t>(b[3]) << 24;
   }
@@ -114,9 +139,7 @@ class Walker {
 
   std::map<std::string, std::string> read_header(std::uint64_t at, std::uint64_t len) {
     std::string h(len, '\0');
-    in_.clear();
-    in_.seekg(static_cast<std::streamoff>(at));
-    if (len > 0 && !in_.read(h.data(), static_cast<std::streamsize>(len))) fail(at, "cannot read a record header");
+    if (len > 0 && !src_.read(at, h.data(), len)) fail(at, "cannot read a record header");
     std::map<std::string, std::string> fields;
     std::uint64_t p = 0;
     while (p < len) {
@@ -164,8 +187,7 @@ class Walker {
     if (!chunk_.seen) fail(at, "index data before any chunk");
     for (std::uint64_t e = 0; e < n; ++e) {
       const std::uint64_t offset = u32_at(data_at + 12 * e + 8);
-      const bool ok = chunk_.compressed ? offset < chunk_.size : chunk_.inner_starts.count(offset) > 0;
-      if (!ok) fail(data_at + 12 * e + 8, "index offset " + std::to_string(offset) + " is not a record of its chunk");
+      if (chunk_.inner_starts.count(offset) == 0) fail(data_at + 12 * e + 8, "index offset " + std::to_string(offset) + " is not a record of its chunk");
     }
   }
 
@@ -185,22 +207,53 @@ class Walker {
                      " bytes");
       }
       walk(data_at, data_at + data_len, /*top=*/false);
-    } else if (size > kMaxChunkBytes) {
+      return;
+    }
+    if (size > kMaxChunkBytes) {
       fail(at, "compressed chunk declares " + std::to_string(size) + " bytes uncompressed (at most " +
                    std::to_string(kMaxChunkBytes) + ")");
     }
+    // Decompressed here, with the library rosbag uses, into a buffer of the
+    // declared size (what rosbag allocates), and walked like an uncompressed one:
+    // rosbag reads a record at each index offset of the decompressed bytes and
+    // trusts its header length (ros::Header::parse then read past the buffer: a
+    // fuzz finding, ros/tests/fuzz_regressions/rosbag-asan-bz2-chunk-record-header.bag).
+    if (data_len > kMaxChunkBytes) fail(at, "compressed chunk of " + std::to_string(data_len) + " bytes");
+    std::string packed(data_len, '\0');
+    if (data_len > 0 && !src_.read(data_at, packed.data(), data_len)) fail(at, "cannot read a chunk");
+    std::string plain(size, '\0');
+    unsigned int out = static_cast<unsigned int>(size);
+    if (c->second == "bz2") {
+      const int rc = BZ2_bzBuffToBuffDecompress(plain.data(), &out, packed.data(),
+                                                static_cast<unsigned int>(data_len), 0, 0);
+      if (rc != BZ_OK) fail(at, "bz2 chunk does not decompress to its declared size (bzip2 error " + std::to_string(rc) + ")");
+    } else if (c->second == "lz4") {
+      const int rc = roslz4_buffToBuffDecompress(packed.data(), static_cast<unsigned int>(data_len), plain.data(), &out);
+      if (rc != ROSLZ4_OK) fail(at, "lz4 chunk does not decompress to its declared size (lz4 error " + std::to_string(rc) + ")");
+    } else {
+      fail(at, "chunk compression " + quote_text(c->second) + " (expected none, bz2 or lz4)");
+    }
+    if (out != size) {
+      fail(at, "compressed chunk decompresses to " + std::to_string(out) + " bytes, not its declared " +
+                   std::to_string(size));
+    }
+    const Bytes file = src_;
+    src_ = Bytes{nullptr, &plain, at};
+    walk(0, size, /*top=*/false);
+    src_ = file;
   }
 
   // The last chunk walked: where its records start (uncompressed), for the
   // index data records after it.
   struct Chunk {
-    bool seen = false, compressed = false;
+    bool seen = false, compressed = false;  // compressed: walked decompressed
     std::uint64_t size = 0;
     std::set<std::uint64_t> inner_starts;
   };
 
   std::string path_;
   std::ifstream in_;
+  Bytes src_;
   std::uint64_t size_ = 0;
   std::map<std::uint64_t, int> record_starts_;  // top-level records: offset -> op
   std::uint64_t index_pos_ = 0, index_pos_at_ = 0;

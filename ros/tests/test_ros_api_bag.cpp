@@ -219,8 +219,10 @@ TEST(RosBagApi, AMessageShorterThanItsTypeNamesTheTopicAndTheMessage) {
 }
 
 TEST(RosBagApi, LengthsPastTheFileAreRefusedBeforeRosbagReadsThem) {
-  for (const auto compression : {rosbag::compression::Uncompressed, rosbag::compression::BZ2}) {
-    const std::string path = temp_bag(compression == rosbag::compression::BZ2 ? "valid-bz2.bag" : "valid.bag");
+  for (const auto compression : {rosbag::compression::Uncompressed, rosbag::compression::BZ2, rosbag::compression::LZ4}) {
+    const std::string path = temp_bag(compression == rosbag::compression::BZ2   ? "valid-bz2.bag"
+                                      : compression == rosbag::compression::LZ4 ? "valid-lz4.bag"
+                                                                                 : "valid.bag");
     {
       rosbag::Bag bag(path, rosbag::bagmode::Write);
       bag.setCompression(compression);
@@ -260,6 +262,14 @@ TEST(RosBagApi, LengthsPastTheFileAreRefusedBeforeRosbagReadsThem) {
   const std::string field = std::string(TUBEWATCH_ROS_TEST_DIR) + "/fuzz_regressions/rosbag-asan-connection-header-field-length.bag";
   EXPECT_EQ(structure_error(field), "byte 13499: header field length 24884 runs past its header (625 bytes left)");
   EXPECT_THROW(read_bag_records(field, BagTopics{}), InputError);
+  // The fourth (the long run of 2026-12-22, after 84,220 inputs): a bz2 chunk
+  // whose decompressed record has a header length past the chunk (rosbag read
+  // past its buffer in ros::Header::parse): an index offset into the middle of
+  // a decompressed record. Compressed chunks are now decompressed and walked
+  // before rosbag reads them, and their index offsets checked like the others.
+  const std::string bz2 = std::string(TUBEWATCH_ROS_TEST_DIR) + "/fuzz_regressions/rosbag-asan-bz2-chunk-record-header.bag";
+  EXPECT_EQ(structure_error(bz2), "byte 6408: index offset 4400 is not a record of its chunk");
+  EXPECT_THROW(read_bag_records(bz2, BagTopics{}), InputError);
   // Every input the fuzzer found (fuzz/fuzz_rosbag.cpp), these and any later one:
   // an InputError, nothing else.
   std::size_t kept = 0;
@@ -267,7 +277,7 @@ TEST(RosBagApi, LengthsPastTheFileAreRefusedBeforeRosbagReadsThem) {
     ++kept;
     EXPECT_THROW(read_bag_records(e.path().string(), BagTopics{}), InputError) << e.path();
   }
-  EXPECT_GE(kept, 4u);
+  EXPECT_GE(kept, 5u);
 
   const std::string text = temp_bag("text.bag");
   write_bytes(text, "x,y,z\n1,2,3\n");

@@ -14,16 +14,18 @@
 // chunk record (op 0x05) holds records itself: uncompressed ("none"), they are
 // walked the same way inside its data; compressed (bz2, lz4), its declared
 // uncompressed size (the field `size`, what rosbag allocates to decompress into)
-// must be at most kMaxChunkBytes. rosbag seeks to positions read from the file
+// must be at most kMaxChunkBytes, and it is decompressed here (libbz2, roslz4:
+// rosbag's own) to exactly that size and walked the same way. rosbag seeks to positions read from the file
 // and reads a record there: the bag header's index_pos and each chunk info's
 // chunk_pos must be where a record starts (a chunk for chunk_pos), and each index
-// data entry's offset where a record of its chunk starts (compressed: inside the
-// declared size).
+// data entry's offset where a record of its chunk starts (compressed: of its
+// decompressed bytes).
 //
 // What it does not prove: that the records mean anything (rosbag still parses
-// them, and its exceptions become InputErrors in read_bag_records); the inside
-// of a compressed chunk (rosbag decompresses into the buffer bounded above and
-// reads within it).
+// them, and its exceptions become InputErrors in read_bag_records). A compressed
+// chunk's inside was once left to rosbag, on the belief that it reads within the
+// buffer it decompresses into: it does not check a record's header length there
+// (ros::Header::parse read past the buffer; the fuzzer's long run of 2026-12-22).
 #include <cstdint>
 #include <string>
 
