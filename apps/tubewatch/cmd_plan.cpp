@@ -8,6 +8,7 @@
 
 #include "command.hpp"
 #include "tubewatch/certification/certificate_file.hpp"
+#include "tubewatch/certification/certifying_tree.hpp"
 #include "tubewatch/certification/flight_certificate.hpp"
 #include "tubewatch/certification/path_repair.hpp"
 #include "tubewatch/core/error.hpp"
@@ -43,10 +44,84 @@ struct PlanOptions {
   bool repair = false;
   RepairSettings repair_settings;
   PiSettings pi;
+  // The certifying tree (--planner certifying): its own defaults unless these
+  // options are given.
+  CertifyingTreeSettings tree_settings;
+  bool first_solution = false;
+  CLI::Option* iterations_opt = nullptr;
+  CLI::Option* step_opt = nullptr;
+  CLI::Option* goal_bias_opt = nullptr;
 };
+
+// `plan --planner certifying`: the certifying tree (certifying_tree.hpp) plans
+// and proves at once; its plan is written only when it is certified.
+void run_certifying_tree(const PlanOptions& o, const Scene& scene) {
+  if (!o.certify) throw SettingError("plan --planner certifying needs --certify (and --model)");
+  if (o.repair) throw SettingError("plan --planner certifying proves its own plan: --repair does not apply");
+  if (!o.path.empty()) throw SettingError("plan --planner certifying plans: --path does not apply");
+  if (o.model.empty()) throw SettingError("plan --certify needs --model (a preset or a model YAML)");
+  const UncertainModel model = model_by_name(o.model);
+  const std::string model_name = model.name.empty() ? o.model : model.name;
+  CertificateSettings cs;
+  cs.sensor_box_m = o.sensor_box;
+  cs.zonotope = o.zonotope;
+  CertifyingTreeSettings t = o.tree_settings;
+  t.seed = o.settings.seed;
+  if (o.iterations_opt->count() > 0) t.max_iterations = o.settings.max_iterations;
+  if (o.step_opt->count() > 0) t.step = o.settings.step;
+  if (o.goal_bias_opt->count() > 0) t.goal_bias = o.settings.goal_bias;
+  if (o.time_budget) t.time_budget_s = *o.time_budget;
+  t.stop_at_first_solution = o.first_solution;
+  CertifyingTreeObserver progress;
+  if (stderr_is_terminal()) {
+    progress = [](std::size_t it, double best) {
+      if (it % 10 == 0) std::cerr << "\riteration " << it << "  best certified cost " << best << " m   " << std::flush;
+    };
+  }
+  const CertifyingTreeResult r = CertifyingTree().plan(scene, model, o.pi, cs, t, progress);
+  if (progress) std::cerr << '\n';
+  if (r.certified) {
+    write_path_csv(o.out, r.path);
+    if (!o.tree.empty()) write_tree_csv(o.tree, r.tree_nodes, r.tree_parents);
+    if (!o.certificate.empty()) write_certificate(o.certificate, r.certificate, o.pi, cs, model_name, scene.source);
+  }
+  if (o.json) {
+    nlohmann::json j;
+    j["planner"] = "certifying";
+    j["scene"] = scene.source;
+    j["seed"] = t.seed;
+    j["step_m"] = t.step;
+    j["goal_bias"] = t.goal_bias;
+    j["iterations"] = r.iterations;
+    j["vertices"] = r.nodes;
+    j["extensions_tried"] = r.extensions_tried;
+    j["extensions_proved"] = r.extensions_proved;
+    j["rewires"] = r.rewires;
+    j["solutions"] = r.solutions;
+    j["time_s"] = r.time_s;
+    j["certified"] = r.certified;
+    if (r.certified) {
+      j["cost_m"] = r.cost_m;
+      j["waypoints"] = r.path.size();
+      j["flight_time_s"] = r.certificate.flight_time_s;
+      j["clearance_m"] = r.certificate.clearance_m;
+      j["max_branches"] = r.certificate.max_branches_seen;
+      j["out"] = o.out;
+      if (!o.certificate.empty()) j["certificate"] = o.certificate;
+    } else {
+      j["reason"] = r.reason;
+    }
+    std::cout << j.dump(2) << '\n';
+  }
+  if (!r.certified) throw std::runtime_error(r.reason + " (nothing written to " + o.out + ")");
+}
 
 void run_plan(const PlanOptions& o) {
   const Scene scene = o.scene.empty() ? u2is_scene() : load_scene(o.scene);
+  if (o.planner == "certifying") {
+    run_certifying_tree(o, scene);
+    return;
+  }
   PlannerSettings s = o.settings;
   if (o.time_budget) s.time_budget_s = *o.time_budget;
   const auto planner = make_planner(o.planner);
@@ -145,20 +220,28 @@ const Registration register_plan{{20, "plan", "Plan a collision-free path with R
                           auto o = std::make_shared<PlanOptions>();
                           sub.add_option("--scene", o->scene, "Scene YAML (default: the built-in U2IS arena)")
                               ->check(CLI::ExistingFile);
-                          sub.add_option("--planner", o->planner, "rrt or rrtstar")
-                              ->check(CLI::IsMember({"rrt", "rrtstar"}))
+                          sub.add_option("--planner", o->planner,
+                                         "rrt, rrtstar, or certifying (the certifying tree, with --certify: plans "
+                                         "and proves at once; certification/certifying_tree.hpp)")
+                              ->check(CLI::IsMember({"rrt", "rrtstar", "certifying"}))
                               ->capture_default_str();
-                          sub.add_option("--iterations", o->settings.max_iterations, "Iteration budget")
-                              ->check(CLI::PositiveNumber)
-                              ->capture_default_str();
+                          o->iterations_opt =
+                              sub.add_option("--iterations", o->settings.max_iterations,
+                                             "Iteration budget (certifying: default 200)")
+                                  ->check(CLI::PositiveNumber)
+                                  ->capture_default_str();
+                          sub.add_flag("--first-solution", o->first_solution,
+                                       "certifying: stop at the first certified plan");
                           sub.add_option("--time-budget", o->time_budget, "Wall-clock budget (s)")
                               ->check(CLI::PositiveNumber);
-                          sub.add_option("--step", o->settings.step, "Step eta (m)")
-                              ->check(CLI::PositiveNumber)
-                              ->capture_default_str();
-                          sub.add_option("--goal-bias", o->settings.goal_bias, "Rate of sampling the goal itself")
-                              ->check(CLI::Range(0.0, 1.0))
-                              ->capture_default_str();
+                          o->step_opt = sub.add_option("--step", o->settings.step, "Step eta (m; certifying: default 1.2)")
+                                            ->check(CLI::PositiveNumber)
+                                            ->capture_default_str();
+                          o->goal_bias_opt =
+                              sub.add_option("--goal-bias", o->settings.goal_bias,
+                                             "Rate of sampling the goal itself (certifying: default 0.1)")
+                                  ->check(CLI::Range(0.0, 1.0))
+                                  ->capture_default_str();
                           sub.add_option("--seed", o->settings.seed, "Random seed")->capture_default_str();
                           sub.add_option("--goal-tolerance", o->settings.goal_tolerance, "Goal tolerance (m)")
                               ->check(CLI::NonNegativeNumber)

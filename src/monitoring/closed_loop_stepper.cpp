@@ -244,6 +244,28 @@ ClosedLoopStepper::ClosedLoopStepper(const UncertainModel& model, const ClosedLo
   }
 }
 
+void ClosedLoopStepper::rebind(const ClosedLoopRoute& route) {
+  const ClosedLoopRoute& old = *route_;
+  if (!(route.pi == old.pi)) throw SettingError("closed loop: rebind needs the same PI settings");
+  std::size_t flown = 0;  // the largest planned index of any branch
+  for (const Branch& br : branches_) flown = std::max(flown, br.tracker.planned_index);
+  if (zono_) {
+    for (std::size_t b = 0; b < zono_->branches(); ++b) flown = std::max(flown, zono_->tracker(b).planned_index);
+  }
+  if (route.path.size() <= flown || old.path.size() <= flown) {
+    throw SettingError("closed loop: rebind to a route shorter than the way points flown to");
+  }
+  for (std::size_t i = 0; i <= flown; ++i) {
+    if (!(route.path[i] == old.path[i])) {
+      throw SettingError("closed loop: rebind to a route whose way point " + std::to_string(i) +
+                         " differs from the one flown to");
+    }
+  }
+  route_ = &route;
+  for (Branch& br : branches_) set_tracker(br, br.tracker);
+  if (zono_) zono_->rebind(route);
+}
+
 void ClosedLoopStepper::thresholds(const TrackerState& tracker, double* possibly_below,
                                    double* certainly_below) const {
   const double margin = target_margin(route_->path, route_->pi, tracker);

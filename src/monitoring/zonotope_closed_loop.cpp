@@ -83,6 +83,11 @@ void ZonotopeClosedLoop::set_tracker(Branch& b, const TrackerState& t) const {
   b.certainly_below = m2.lb() * (1.0 - 1e-12);
 }
 
+void ZonotopeClosedLoop::rebind(const ClosedLoopRoute& route) {
+  route_ = &route;
+  for (Branch& b : branches_) set_tracker(b, b.tracker);
+}
+
 void ZonotopeClosedLoop::add_generator(Zono& z, const std::array<double, 3>& w, const std::array<double, 3>& v,
                                        std::uint64_t id) {
   for (std::size_t i = 0; i < 3; ++i) {

@@ -230,5 +230,55 @@ TEST(CliPlan, RepairsAFlightBesideAPostAndTheMonitorConfirmsIt) {
   EXPECT_NE(run_cli("plan --repair --out '" + out.string() + "'").status, 0);
 }
 
+TEST(CliPlan, TheCertifyingTreePlansAroundAPostAndTheMonitorConfirmsItsCertificate) {
+  // certification/certifying_tree.hpp through the CLI: a post on the straight
+  // flight in an arena of the U2IS lab's size, the narrow model of the test above.
+  const fs::path d = temp_dir();
+  const fs::path scene = d / "post.yaml", gap = d / "gap.yaml", model = d / "narrow.yaml", out = d / "tree.csv",
+                 cert = d / "tree.json", none = d / "none.csv";
+  std::ofstream(scene) << "arena: {min: [-1, -1.5, 0], max: [2.2, 1.5, 2]}\n"
+                          "obstacles: [{name: post, min: [0.5, -0.1, 0], max: [0.7, 0.1, 2]}]\n"
+                          "inflation: 0.12168\nstart: [0, 0, 1]\ngoal: [1.2, 0, 1]\n";
+  // A wall with a 0.26 m gap: 16.7 mm left for the drone's centre once inflated.
+  std::ofstream(gap) << "arena: {min: [-1, -1.5, 0], max: [2.2, 1.5, 2]}\n"
+                        "obstacles: [{name: wall-left, min: [0.5, -1.5, 0], max: [0.7, -0.13, 2]},\n"
+                        "            {name: wall-right, min: [0.5, 0.13, 0], max: [0.7, 1.5, 2]}]\n"
+                        "inflation: 0.12168\nstart: [0, 0, 1]\ngoal: [1.2, 0, 1]\n";
+  UncertainModel m = airframe_at_midpoints();
+  for (Interval& b : std::get<LagVelocityModel>(m.dynamics).beta_v) b = Interval(-0.001, 0.001);
+  m.sensor_box_m = 0.001;
+  save_model(m, model);
+  const std::string args = " --planner certifying --certify --zonotope --model '" + model.string() +
+                           "' --spacing 0 --first-solution --seed 2 --json";
+  CliRun r = run_cli("plan --scene '" + scene.string() + "' --out '" + out.string() + "' --certificate '" +
+                     cert.string() + "'" + args);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["planner"], "certifying");
+  EXPECT_TRUE(j["certified"].get<bool>()) << r.out;
+  EXPECT_GT(j["clearance_m"].get<double>(), 0.0);
+  EXPECT_GT(j["cost_m"].get<double>(), 1.2);  // a detour around the post
+  EXPECT_GT(j["time_s"].get<double>(), 0.0);
+  EXPECT_EQ(read_path_csv(out).size(), j["waypoints"].get<std::size_t>());
+  r = run_cli("monitor --certificate '" + cert.string() + "' --scene '" + scene.string() + "' --model '" +
+              model.string() + "'");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("certificate confirmed"), std::string::npos) << r.out;
+  // The same seed, the same plan.
+  const fs::path again = d / "again.csv";
+  ASSERT_EQ(run_cli("plan --scene '" + scene.string() + "' --out '" + again.string() + "'" + args).status, 0);
+  EXPECT_EQ(read_path_csv(again), read_path_csv(out));
+  // The narrow gap: no certified plan, the reason, a non-zero exit, and no file.
+  r = run_cli("plan --scene '" + gap.string() + "' --out '" + none.string() + "' --iterations 20" + args);
+  EXPECT_NE(r.status, 0);
+  const nlohmann::json g = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(g["certified"].get<bool>());
+  EXPECT_NE(g["reason"].get<std::string>().find("no certified plan"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("no certified plan"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(none));
+  // The tree needs --certify.
+  EXPECT_NE(run_cli("plan --planner certifying --out '" + none.string() + "'").status, 0);
+}
+
 }  // namespace
 }  // namespace tubewatch

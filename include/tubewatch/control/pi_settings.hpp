@@ -41,6 +41,8 @@ struct PiSettings {
 
   /// The control period, seconds.
   double period() const { return 1.0 / rate_hz; }
+
+  friend bool operator==(const PiSettings&, const PiSettings&) = default;
 };
 
 /// Throws SettingError naming the field when a setting is out of its range

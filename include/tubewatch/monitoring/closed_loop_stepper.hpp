@@ -124,6 +124,21 @@ class ClosedLoopStepper {
   /// True when the zonotope propagation is in use.
   bool zonotope() const noexcept { return zono_ != nullptr; }
 
+  /// Follows `route` from now on, in place of the route given so far: for a
+  /// route that extends the old one beyond the way points flown to yet (the
+  /// certifying tree, certification/certifying_tree.hpp, continues a node's
+  /// tube towards each child). The tube is a function of the route only
+  /// through the way points at or before every branch's planned index (the
+  /// targets, the intermediate targets placed towards them, and the switches
+  /// made so far) and through the thresholds of the current targets, which
+  /// are recomputed here (a way point's margin depends on whether it is the
+  /// last one before the goal), with the cached next states cleared. So the
+  /// stepper then computes exactly the tube it would have computed from its
+  /// reset on `route` itself. Throws SettingError when the PI settings differ
+  /// or a way point at or before some branch's planned index differs.
+  /// `route` must outlive the stepper, as in the constructor.
+  void rebind(const ClosedLoopRoute& route);
+
   /// One branch: the model's state `start` (its position() is the box), the PI
   /// integral enclosure and the tracker state. Replaces every branch.
   /// For a lag model with latency or heading (LagVelocityModel::delayed()), t0 is

@@ -154,6 +154,9 @@ class ZonotopeClosedLoop {
   /// commands sent before (time order; one sent exactly at t0 is that tick's).
   void reset(const PositionBox& w0, const IntervalVector3& v0, const TrackerState& tracker, double t0,
              std::span<const SentCommand> sent);
+  /// ClosedLoopStepper::rebind (the caller checked the route): the switch
+  /// thresholds recomputed on `route`.
+  void rebind(const ClosedLoopRoute& route);
   /// One control period of length [dt]: an enclosure of the positions over it.
   PositionBox advance(const Interval& dt, bool allow_switch);
   /// The hull of the branches' position boxes now.
