@@ -106,6 +106,12 @@ endif()
 # definitions (TUBEWATCH_BENCH_HAVE_BOOST, TUBEWATCH_BENCH_HAVE_MPFI,
 # TUBEWATCH_HAVE_OMPL); a source guards the code that needs one with
 # #if defined(...), so every source always compiles.
+# The comparison programs of bench/comparisons/ print tables, one program each.
+add_executable(tubewatch_compare_certified_planning comparisons/compare_certified_planning.cpp)
+target_link_libraries(tubewatch_compare_certified_planning PRIVATE tubewatch)
+set_target_properties(tubewatch_compare_certified_planning PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_compile_definitions(tubewatch_compare_certified_planning PRIVATE TUBEWATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(NOT bench_srcs)
   return()

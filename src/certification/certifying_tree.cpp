@@ -289,10 +289,11 @@ class Search {
       path[k] = prefix;
       path[k].push_back(node.p);
     }
-    // The goal connections in the subtree, proved again from the new tubes.
-    std::vector<bool> connected(sub.size(), false);
+    // The goal connections in the subtree, proved again from the new tubes; one
+    // that no longer holds keeps the tree as it was (a certified plan is never
+    // lost, so the best cost only decreases).
     for (std::size_t k = 0; k < sub.size(); ++k) {
-      if (nodes_[static_cast<std::size_t>(sub[k])].goal_connected) connected[k] = prove_goal(path[k], proof[k]).certified;
+      if (nodes_[static_cast<std::size_t>(sub[k])].goal_connected && !prove_goal(path[k], proof[k]).certified) return;
     }
     // Commit.
     Node& top = nodes_[static_cast<std::size_t>(m)];
@@ -305,8 +306,7 @@ class Search {
       Node& node = nodes_[static_cast<std::size_t>(sub[k])];
       node.cost += delta;
       node.proof = std::move(proof[k]);
-      node.goal_connected = connected[k];
-      if (connected[k]) best_ = std::min(best_, node.cost + distance(node.p, scene_.goal));
+      if (node.goal_connected) best_ = std::min(best_, node.cost + distance(node.p, scene_.goal));
     }
     ++rewires_;
   }

@@ -63,7 +63,9 @@ void check_continuation(bool zonotope, Vec3 placeholder) {
   while (copy.step() == CertificateStepper::Status::kFlying) {
   }
   const FlightCertificate fresh = certify_flight(empty, m, pi, {start, a, b, goal}, cs);
-  if (zonotope) EXPECT_TRUE(fresh.certified) << fresh.reason;
+  if (zonotope) {
+    EXPECT_TRUE(fresh.certified) << fresh.reason;
+  }
   expect_same_tube(copy.certificate(), fresh);
   // A path that changes a way point already flown to is refused.
   EXPECT_THROW(s.extend({start, a, {1.2, 0.1, 1}, goal}), SettingError);

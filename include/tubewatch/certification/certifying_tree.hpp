@@ -40,8 +40,9 @@
 //     segment); a certified connection is a solution of cost cost(n) + |goal - n|.
 //  4. Rewiring, where it stays sound: a node m within `radius` that would be
 //     cheaper through the new node q is moved under q only if its whole subtree
-//     (at most max_rewire_subtree nodes) is proved again from q's tube, and the
-//     goal connections in it are proved again (those that fail are dropped).
+//     (at most max_rewire_subtree nodes) is proved again from q's tube, and
+//     every goal connection in it is proved again (else nothing moves: a
+//     certified plan is never lost).
 //  5. Pruning: once a solution of cost c exists, a node with cost(n) + |goal - n|
 //     >= c is dominated (it cannot lead to a cheaper plan) and is never
 //     extended again.
