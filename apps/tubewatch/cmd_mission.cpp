@@ -25,6 +25,7 @@ struct MissionOptions {
   std::optional<double> horizon;
   std::optional<std::uint64_t> seed;
   bool json = false;
+  bool certify = false;
 };
 
 nlohmann::json to_json(const MissionResult& r) {
@@ -48,6 +49,7 @@ void run(const MissionOptions& o) {
   MissionSettings st = mf.settings;
   if (o.horizon) st.horizon_s = *o.horizon;
   if (o.seed) st.seed = *o.seed;
+  if (o.certify) st.certify = true;
   Scene scene = !o.scene.empty() ? load_scene(o.scene) : (mf.scene ? load_scene(*mf.scene) : u2is_scene());
   const std::string model_name = !o.model.empty() ? o.model : mf.model.value_or("sim-drone");
   const UncertainModel model = model_by_name(model_name);
@@ -93,6 +95,9 @@ const Registration register_mission{
        sub.add_option("--seed", o->seed, "Seed of the simulator and the planner");
        sub.add_option("--report", o->report, "Folder to write mission.json (result, events, plans) and report.html (the 3-D viewer: plans, replans, alarms, the flown trajectory) into");
        sub.add_flag("--json", o->json, "Print the result as one JSON object on stdout");
+       sub.add_flag("--certify", o->certify,
+                    "Certified mode: every plan is the certifying tree's and flies only with its certificate; an "
+                    "alarm replans, certified, from the monitor's state (examples/missions/certified.yaml)");
        sub.callback([o] { run(*o); });
      }}};
 

@@ -98,7 +98,14 @@ CertificateStepper::CertificateStepper(const Scene& scene, const UncertainModel&
   // The commands sent before the start: the hovering drone's zero command, in
   // force from t = -latency (the earliest the delay line can still use).
   std::vector<SentCommand> sent;
-  if (model.is_lag()) {
+  if (settings.sent_before) {
+    sent = *settings.sent_before;
+    for (std::size_t k = 0; k < sent.size(); ++k) {
+      bool finite = std::isfinite(sent[k].t) && sent[k].t <= 0.0 && (k == 0 || sent[k - 1].t <= sent[k].t);
+      for (const Interval& u : sent[k].u) finite = finite && !u.is_empty() && u.is_bounded();
+      if (!finite) throw SettingError("certify: sent_before must be bounded commands at increasing times <= 0");
+    }
+  } else if (model.is_lag()) {
     const double l_hi = model.lag().latency.ub();
     sent.push_back({(Interval(0.0) - Interval(l_hi)).lb(), {Interval(0.0), Interval(0.0), Interval(0.0)}});
   }

@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "tubewatch/certification/flight_certificate.hpp"
 #include "tubewatch/control/path_follower.hpp"
 #include "tubewatch/arithmetic/interval.hpp"
 #include "tubewatch/core/error.hpp"
@@ -92,6 +93,7 @@ void MissionSettings::validate() const {
     if (!(std::isfinite(g.t0) && std::isfinite(g.t1) && g.t0 <= g.t1)) throw SettingError("mission setting gusts: t0 <= t1, finite");
   }
   tubewatch::validate(pi);
+  tubewatch::validate(sim);  // the drone, wind and mocap keys of a mission file
 }
 
 MissionResult run_mission(const Scene& scene, const UncertainModel& model, const MissionSettings& st) {
@@ -111,6 +113,19 @@ MissionResult run_mission(const Scene& scene, const UncertainModel& model, const
   ms.sensor_box_m = st.sensor_box_m.value_or(model.sensor_box_m.value_or(sim.mocap.noise));
   ms.reach_margin_m = st.pi.final_margin;
   ms.event_capacity = 4096;
+  if (st.certify) {
+    // The certificates' start set (CertificateSettings' defaults): the drone
+    // hovers at the start, |v| <= 0.05 m/s, with the zero command in force from
+    // -latency. The simulated drone does (it starts at rest); the monitor is
+    // told the same, so that its first tubes are not the cold start's.
+    const CertificateSettings hover;
+    const Interval v(-hover.start_speed_m_s, hover.start_speed_m_s);
+    ms.initial_velocity = IntervalVector3{v, v, v};
+    if (model.is_lag()) {
+      ms.initial_commands.push_back(
+          {(Interval(0.0) - Interval(model.lag().latency.ub())).lb(), {Interval(0.0), Interval(0.0), Interval(0.0)}});
+    }
+  }
 
   MissionResult r;
   std::vector<double> margin(scene.obstacles.size(), 0.0);
@@ -186,8 +201,51 @@ MissionResult run_mission(const Scene& scene, const UncertainModel& model, const
     return prefix;
   };
 
+  // Certified mode: a plan from the certifying tree from the start set `cs` at
+  // time t (or `given` certified as it is), empty when none is certified.
+  auto certified_plan = [&](const Vec3& p, double t, std::size_t attempt, CertificateSettings cs,
+                            const std::vector<Vec3>& given) -> std::vector<Vec3> {
+    cs.zonotope = st.certify_zonotope;
+    cs.sensor_box_m = ms.sensor_box_m;
+    cs.start_time_s = t;
+    cs.keep_boxes = false;
+    cs.max_flight_s = std::max(1.0, st.max_duration_s - t);
+    Scene from = scene;
+    from.start = p;
+    try {
+      if (!given.empty()) {
+        const FlightCertificate c = certify_flight(from, model, st.pi, given, cs);
+        if (!c.certified) {
+          event(t, "no-safe-plan", "the given path is not certified: " + c.reason);
+          return {};
+        }
+        event(t, "plan", "given path certified, " + std::to_string(given.size()) + " way points, clearance " +
+                             fmt(c.clearance_m) + " m");
+        return given;
+      }
+      CertifyingTreeSettings tree = st.tree;
+      tree.seed = st.seed + attempt;
+      const CertifyingTreeResult res = CertifyingTree().plan(from, model, st.pi, cs, tree);
+      if (!res.certified) {
+        event(t, "no-safe-plan", res.reason);
+        return {};
+      }
+      event(t, "plan", "certified, " + std::to_string(res.path.size()) + " way points, " + fmt(res.cost_m) +
+                           " m, clearance " + fmt(res.certificate.clearance_m) + " m, flight " +
+                           fmt(res.certificate.flight_time_s) + " s, planned in " + fmt(res.time_s) + " s");
+      return res.path;
+    } catch (const InputError& e) {  // the current position is not free
+      event(t, "no-safe-plan", e.what());
+      return {};
+    }
+  };
+
   std::vector<Vec3> path;
-  if (!st.first_path.empty()) {
+  if (st.certify) {
+    std::vector<Vec3> given = st.first_path;
+    if (!given.empty()) given.front() = scene.start;
+    path = certified_plan(scene.start, 0.0, 0, CertificateSettings{}, given);
+  } else if (!st.first_path.empty()) {
     path = st.first_path;
     path.front() = scene.start;
     event(0.0, "plan", "given first path, " + std::to_string(path.size()) + " way points");
@@ -277,7 +335,26 @@ MissionResult run_mission(const Scene& scene, const UncertainModel& model, const
     // latency, velocity lag): the new plan is judged once that has passed.
     if (t < cooldown_until) continue;
     std::vector<Vec3> next;
-    if (margin[i] + st.inflation_step_m > st.inflation_limit_m + 1e-12) {
+    if (st.certify) {
+      // Certified replanning from the monitor's state at this measurement (the
+      // start set of the new certificate): its boxes, and the commands sent,
+      // on the certificate's clock (0 = now).
+      if (monitor->last_measurement_time() != t) continue;  // no fresh state: wait for one
+      if (r.replans >= st.max_replans) {
+        event(t, "no-safe-plan", "replan budget (" + std::to_string(st.max_replans) + ") spent");
+      } else {
+        ++r.replans;
+        event(t, "replan", "certified, from the monitor's state at " + fmt(measured));
+        CertificateSettings cs;
+        cs.start_box = monitor->anchor().position();
+        cs.start_velocity = monitor->anchor().velocity();
+        std::vector<SentCommand> sent = monitor->commands_sent();
+        for (SentCommand& c : sent) c.t = (Interval(c.t) - Interval(t)).lb();
+        std::erase_if(sent, [](const SentCommand& c) { return c.t > 0.0; });
+        cs.sent_before = std::move(sent);
+        next = certified_plan(measured, t, r.replans, cs, {});
+      }
+    } else if (margin[i] + st.inflation_step_m > st.inflation_limit_m + 1e-12) {
       event(t, "no-safe-plan", "the planning margin of " + scene.obstacles[i].name + " is at its limit " +
                                    fmt(st.inflation_limit_m) + " m");
     } else if (r.replans >= st.max_replans) {
@@ -296,7 +373,7 @@ MissionResult run_mission(const Scene& scene, const UncertainModel& model, const
       follower = std::make_unique<PathFollower>(std::vector<Vec3>{measured}, st.pi);
       continue;
     }
-    event(t, "plan", "RRT*, " + std::to_string(next.size()) + " way points, " + fmt(path_length(next)) + " m");
+    if (!st.certify) event(t, "plan", "RRT*, " + std::to_string(next.size()) + " way points, " + fmt(path_length(next)) + " m");
     start_flying(next);
     cooldown_until = t + st.replan_cooldown_s;
     alarm_on = false;
@@ -359,7 +436,8 @@ MissionFile parse_mission_file(std::string_view yaml, const std::filesystem::pat
   MissionSettings& s = mf.settings;
   if (!root || root.IsNull()) return mf;
   rd.keys(root, "", {"scene", "model", "horizon", "seed", "max_duration", "hold", "plan_lookahead", "sensor_box",
-                     "replan", "planner", "wind", "mocap", "gusts", "first_path", "expect", "description"});
+                     "replan", "planner", "wind", "mocap", "gusts", "first_path", "expect", "description", "certify",
+                     "tree", "drone", "controller"});
   const std::filesystem::path dir = path.parent_path();
   if (root["scene"]) mf.scene = dir / rd.name(root["scene"], "scene");
   if (root["model"]) {
@@ -383,6 +461,47 @@ MissionFile parse_mission_file(std::string_view yaml, const std::filesystem::pat
     rd.keys(n, "planner.", {"iterations", "step"});
     if (n["iterations"]) s.planner.max_iterations = rd.whole<std::size_t>(n["iterations"], "planner.iterations");
     if (n["step"]) s.planner.step = rd.number(n["step"], "planner.step");
+  }
+  if (root["certify"]) {
+    const YAML::Node n = root["certify"];
+    if (!n.IsScalar() || (n.Scalar() != "true" && n.Scalar() != "false")) rd.fail(n, "certify", "expected true or false");
+    s.certify = n.Scalar() == "true";
+  }
+  if (const YAML::Node n = root["tree"]) {
+    rd.keys(n, "tree.", {"iterations", "step", "first_solution"});
+    if (n["iterations"]) s.tree.max_iterations = rd.whole<std::size_t>(n["iterations"], "tree.iterations");
+    if (n["step"]) s.tree.step = rd.number(n["step"], "tree.step");
+    if (n["first_solution"]) {
+      const YAML::Node f = n["first_solution"];
+      if (!f.IsScalar() || (f.Scalar() != "true" && f.Scalar() != "false")) {
+        rd.fail(f, "tree.first_solution", "expected true or false");
+      }
+      s.tree.stop_at_first_solution = f.Scalar() == "true";
+    }
+  }
+  if (const YAML::Node n = root["controller"]) {
+    rd.keys(n, "controller.", {"spacing"});
+    if (n["spacing"]) s.pi.intermediate_spacing = rd.number(n["spacing"], "controller.spacing");
+  }
+  if (const YAML::Node n = root["drone"]) {
+    // The simulated drone's airframe (simulation/drone_dynamics.hpp).
+    rd.keys(n, "drone.", {"gain", "tau", "order", "latency", "yaw", "drag"});
+    for (const char* key : {"gain", "tau", "order"}) {
+      if (!n[key]) continue;
+      const Vec3 v = rd.vec(n[key], std::string("drone.") + key);
+      for (int a = 0; a < 3; ++a) {
+        AxisDynamics& ax = s.sim.dynamics.axes[static_cast<std::size_t>(a)];
+        if (std::string(key) == "gain") ax.gain = v[a];
+        if (std::string(key) == "tau") ax.tau = v[a];
+        if (std::string(key) == "order") {
+          if (v[a] != 1.0 && v[a] != 2.0) rd.fail(n[key], "drone.order", "expected 1 or 2 per axis");
+          ax.order = static_cast<int>(v[a]);
+        }
+      }
+    }
+    if (n["latency"]) s.sim.dynamics.latency_s = rd.number(n["latency"], "drone.latency");
+    if (n["yaw"]) s.sim.dynamics.yaw_offset_rad = rd.number(n["yaw"], "drone.yaw");
+    if (n["drag"]) s.sim.dynamics.drag = rd.number(n["drag"], "drone.drag");
   }
   if (const YAML::Node n = root["wind"]) {
     rd.keys(n, "wind.", {"steady_max", "gust_max", "gust_rate_hz", "gust_duration_s"});

@@ -82,6 +82,16 @@ void OnlineMonitorSettings::validate() const {
   };
   positive(horizon_s, "horizon_s");
   positive(control_period_s, "control_period_s");
+  if (initial_velocity) {
+    for (const Interval& v : *initial_velocity) {
+      if (v.is_empty() || !v.is_bounded()) throw SettingError("online monitor setting initial_velocity: must be bounded, not empty");
+    }
+  }
+  for (std::size_t k = 0; k < initial_commands.size(); ++k) {
+    bool ok = std::isfinite(initial_commands[k].t) && (k == 0 || initial_commands[k - 1].t <= initial_commands[k].t);
+    for (const Interval& u : initial_commands[k].u) ok = ok && !u.is_empty() && u.is_bounded();
+    if (!ok) throw SettingError("online monitor setting initial_commands: bounded commands at increasing finite times");
+  }
   non_negative(sensor_box_m, "sensor_box_m");
   if (inflation_m) non_negative(*inflation_m, "inflation_m");
   non_negative(reach_margin_m, "reach_margin_m");
@@ -260,7 +270,12 @@ OnlineUpdate OnlineMonitor::update(const OnlineMeasurement& m, double now) {
   if (!started_) {
     history_.clear();
     history_.push(m.t, p, exact(m.command));
-    anchor_ = OpenLoopPropagator(model_, measured, a_priori_velocity(model_));
+    anchor_ = OpenLoopPropagator(model_, measured, settings_.initial_velocity.value_or(a_priori_velocity(model_)));
+    if (delayed_) {
+      for (const SentCommand& c : settings_.initial_commands) {
+        if (c.t < m.t) record_sent(c.t, c.u);
+      }
+    }
     started_ = true;
     t_measured_ = m.t;
     log(OnlineEventKind::kStarted, m.t, settings_.sensor_box_m, 0);

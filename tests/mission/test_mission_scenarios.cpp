@@ -49,6 +49,9 @@ void check_expectations(const std::string& name, const MissionResult& r) {
   if (e["min_replans"]) {
     EXPECT_GE(r.replans, e["min_replans"].as<std::size_t>()) << name;
   }
+  if (e["alarms"]) {
+    EXPECT_EQ(r.alarms, e["alarms"].as<std::size_t>()) << name;
+  }
   if (e["min_alarms"]) {
     EXPECT_GE(r.alarms, e["min_alarms"].as<std::size_t>()) << name;
   }
@@ -81,6 +84,12 @@ TEST(MissionScenario, NoSafePathHoldsAndLands) { check_expectations("no-safe-pat
 TEST(MissionScenario, MovingObstacleIsAvoided) { check_expectations("moving-obstacle.yaml", run("moving-obstacle.yaml")); }
 
 // The loop is deterministic for a seed (simulator, wind, noise and planner seeded).
+TEST(MissionScenario, CertifiedFliesItsFirstPlanWithItsCertificate) {
+  const MissionResult r = run("certified.yaml");
+  check_expectations("certified.yaml", r);
+  EXPECT_EQ(r.replans, 0u);
+}
+
 TEST(MissionScenario, DeterministicForASeed) {
   const MissionResult a = run("moving-obstacle.yaml"), b = run("moving-obstacle.yaml");
   EXPECT_EQ(a.events.size(), b.events.size());

@@ -40,6 +40,7 @@
 #include "tubewatch/arithmetic/interval.hpp"
 #include "tubewatch/control/pi_settings.hpp"
 #include "tubewatch/geometry/vec3.hpp"
+#include "tubewatch/models/delay_line.hpp"
 #include "tubewatch/models/position_box.hpp"
 #include "tubewatch/models/uncertain_model.hpp"
 #include "tubewatch/scene/scene.hpp"
@@ -61,6 +62,12 @@ struct CertificateSettings {
   /// these boxes replace path[0] +- start_half_width_m and +- start_speed_m_s.
   std::optional<PositionBox> start_box;
   std::optional<IntervalVector3> start_velocity;
+  /// The commands sent before the start (times relative to the start, in time
+  /// order, the last at most 0; one sent at exactly 0 is the first period's
+  /// command, as the controller already sent it): a drone taken over in flight
+  /// (mission --certify replans from the online monitor's state). nullopt: the
+  /// hovering drone's zero command, in force from -latency.
+  std::optional<std::vector<SentCommand>> sent_before;
   /// The flight's start time on the scene's clock (s): where moving obstacles are.
   double start_time_s = 0.0;
   /// The flight must be over (every branch at the goal) within this time (s).

@@ -13,6 +13,9 @@
 //   4. when no safe plan exists (the planner fails, the margin limit is reached, or
 //      the replan budget is spent) say so, hold position for hold_s and land: the
 //      mission ends without flying on.
+// In certified mode (MissionSettings::certify) steps 1 and 3 plan with the
+// certifying tree from the current set instead, and a plan is flown only with
+// its certificate.
 // Every plan (the first at t = 0 and each replan at time t) is made in
 // mission_planning_scene(): a moving obstacle is planned around as the box it
 // may sweep over [t, t + plan_lookahead_s] given its velocity bounds
@@ -38,6 +41,7 @@
 #include <string_view>
 #include <vector>
 
+#include "tubewatch/certification/certifying_tree.hpp"
 #include "tubewatch/control/pi_settings.hpp"
 #include "tubewatch/mission/simulated_drone.hpp"
 #include "tubewatch/models/uncertain_model.hpp"
@@ -77,6 +81,15 @@ struct MissionSettings {
   /// A given first path (start ... goal) instead of the first RRT* plan (replans
   /// still use RRT*). Its segments must be free in the scene.
   std::vector<Vec3> first_path;
+  /// Certified mode (issue 15): every plan is the certifying tree's
+  /// (certification/certifying_tree.hpp) and is flown only when its closed-loop
+  /// tube proves the flight under the model; an alarm replans, certified, from
+  /// the online monitor's state at that measurement (its position and velocity
+  /// boxes and the commands sent, still acting), with no planning margin; no
+  /// certified plan holds and lands. first_path is certified as given.
+  bool certify = false;
+  CertifyingTreeSettings tree;    ///< the tree's settings (its seed is replaced by seed + replan number)
+  bool certify_zonotope = true;   ///< the certificates' set: the zonotope (drone model) or boxes
 
   /// Throws SettingError naming the bad field.
   void validate() const;
@@ -127,6 +140,9 @@ MissionResult run_mission(const Scene& scene, const UncertainModel& model, const
 ///   mocap: {noise, drop_probability},
 ///   gusts: [{t0, t1, velocity: [x, y, z]}],
 ///   first_path: [[x, y, z], ...],
+///   certify: true|false, tree: {iterations, step, first_solution},
+///   controller: {spacing},
+///   drone: {gain: [x, y, z], tau: [x, y, z], order: [x, y, z], latency, yaw, drag},
 ///   expect: {...}  (ignored here: the scenario's expected outcome, read by the tests)
 struct MissionFile {
   MissionSettings settings;

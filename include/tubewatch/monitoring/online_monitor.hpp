@@ -129,6 +129,14 @@ struct OnlineMonitorSettings {
   /// less time per update; the propagated velocity is intersected in as well
   /// (docs/online.md). The log monitor makes 4.
   int velocity_iterations = 2;
+  /// What is known of the drone before the first measurement, when it is (a
+  /// mission that starts from a hover, as its certificates assume): the first
+  /// anchor's velocity box, and (a delayed lag model) the commands sent before,
+  /// at their times. nullopt and empty: the model's a priori velocity bound, and
+  /// any command within the model's bound before the first one sent. A wrong
+  /// prior makes the tubes unsound: set it only when it holds.
+  std::optional<IntervalVector3> initial_velocity;
+  std::vector<SentCommand> initial_commands;
 
   /// Throws SettingError naming the bad field.
   void validate() const;
@@ -239,6 +247,18 @@ class OnlineMonitor {
   /// Time of the last measurement used as an anchor (accepted or re-centred), s.
   double last_measurement_time() const noexcept { return t_measured_; }
   const OnlineVerdict& verdict() const noexcept { return verdict_; }
+  /// The state the tubes start from: the enclosure of the drone's state at
+  /// last_measurement_time() (its position() and velocity(): the measurement's
+  /// box, and the velocity the contractor and the propagation left). A certified
+  /// replan starts from it (mission --certify).
+  const OpenLoopPropagator& anchor() const noexcept { return anchor_; }
+  /// A delayed lag model: the commands sent up to time(), oldest first, that may
+  /// still act (empty for other models).
+  std::vector<SentCommand> commands_sent() const {
+    std::vector<SentCommand> out(sent_.size());
+    out.resize(sent_.export_to(out));
+    return out;
+  }
   const std::vector<OnlineEvent>& events() const noexcept { return events_; }
   /// Appends the events logged since the last drain to `out` and empties the log
   /// (its reserve kept, no allocation in the monitor). A consumer that drains
