@@ -19,8 +19,8 @@
 // arenas: docs/certification.md).
 //
 //   tubewatch_compare_certified_planning [--seed N] [--scenes N] [--identified] [--verbose]
-// Times are wall times of one thread; the table says what the machine was doing
-// only if you do (it prints the command line and the date).
+// Times are the process's CPU time (std::clock: the program is one thread), so
+// that a loaded machine does not inflate them; "s of one core".
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -112,10 +112,11 @@ void run_scene(const tw::Scene& scene, const tw::UncertainModel& model, std::uin
   tw::CertificateSettings cs;
   cs.zonotope = true;
   cs.keep_boxes = false;
-  using Clock = std::chrono::steady_clock;
-  auto secs = [](Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  using Clock = std::clock_t;
+  auto now = [] { return std::clock(); };
+  auto secs = [](Clock t0) { return static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC; };
 
-  const auto t0 = Clock::now();
+  const auto t0 = now();
   tw::PlannerSettings ps;
   ps.seed = seed;
   ps.max_iterations = 2000;
@@ -134,10 +135,10 @@ void run_scene(const tw::Scene& scene, const tw::UncertainModel& model, std::uin
   // plain
   Outcome plain, repair;
   if (plan.success) {
-    const auto t1 = Clock::now();
+    const auto t1 = now();
     const tw::FlightCertificate c = tw::certify_flight(scene, model, pi, path, cs);
     plain = from_cert(c, path, plan_s + secs(t1));
-    const auto t2 = Clock::now();
+    const auto t2 = now();
     tw::CertificateSettings rs = cs;
     const tw::RepairResult r = tw::repair_and_certify(scene, model, pi, path, rs);
     repair = from_cert(r.certificate, r.path, plan_s + secs(t2));
@@ -150,10 +151,11 @@ void run_scene(const tw::Scene& scene, const tw::UncertainModel& model, std::uin
     t.seed = seed;
     t.stop_at_first_solution = first;
     t.max_iterations = first ? 200 : 100;
+    const auto t3 = now();
     const tw::CertifyingTreeResult r = tw::CertifyingTree().plan(scene, model, pi, cs, t);
     Outcome o;
     o.certified = r.certified;
-    o.time_s = r.time_s;
+    o.time_s = secs(t3);
     o.cost_m = r.certified ? r.cost_m : 0.0;
     o.clearance_m = r.certified ? r.certificate.clearance_m : 0.0;
     cols[first ? 2 : 3].runs.push_back(o);
@@ -172,7 +174,7 @@ void run_scene(const tw::Scene& scene, const tw::UncertainModel& model, std::uin
 
 void print_table(const char* title, const std::vector<Column>& cols, std::size_t from, std::size_t to) {
   std::printf("\n%s (%zu scene%s)\n\n", title, to - from, to - from == 1 ? "" : "s");
-  std::printf("| method | certified | median time | median cost | median clearance |\n|---|---|---|---|---|\n");
+  std::printf("| method | certified | median CPU time | median cost | median clearance |\n|---|---|---|---|---|\n");
   for (const Column& c : cols) {
     std::vector<double> t, cost, cl;
     std::size_t ok = 0;
