@@ -7,6 +7,8 @@
 // certificate.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <limits>
 #include <random>
 
 #include "certification/certification_fixtures.hpp"
@@ -16,6 +18,7 @@
 #include "tubewatch/core/error.hpp"
 #include "tubewatch/planning/path_postprocess.hpp"
 #include "tubewatch/scene/scene_checker.hpp"
+#include "tubewatch/simulation/flight_simulator.hpp"
 
 namespace tubewatch {
 namespace {
@@ -140,6 +143,79 @@ TEST(CertifyingTree, CertifiesAPlanAroundAPostOnTheWayAndSampledFlightsConfirmIt
 // first-solution run's (the same samples), and the best cost only decreases
 // (rewiring and parent choice keep proved costs; pruning drops only nodes that
 // cannot beat it).
+// The soundness oracle of issue 15: the certified plan flown 200 times by the
+// flight simulator configured inside the model's class (the airframe's gains,
+// lags and heading, a first-order lag, a latency drawn in the model's interval,
+// wind bounded so that its acceleration wind / tau stays within the model's
+// +-1 mm/s^2, the mocap's noise uniform within the sensor box, each flight its own
+// seed). Every true position at a control period lies in that period's box of
+// the certificate, the drone reaches the goal, and it never comes within the
+// drone's half-size of an obstacle.
+TEST(CertifyingTree, TwoHundredSimulatedFlightsInsideTheModelStayInTheCertificate) {
+  const Scene scene = small(hall(true));
+  UncertainModel m = narrow_model();
+  LagVelocityModel& l = std::get<LagVelocityModel>(m.dynamics);
+  l.latency = Interval(0.27, 0.29);
+  PiSettings pi = controller();
+  pi.rate_hz = 100.0;  // the simulator's mocap rate: one frame per control period
+  const CertifyingTreeResult r = CertifyingTree().plan(scene, m, pi, zonotope_settings(), tree_settings(3));
+  ASSERT_TRUE(r.certified) << r.reason;
+  const FlightCertificate& c = r.certificate;
+  ASSERT_FALSE(c.steps.empty());
+  std::mt19937_64 rng(29);
+  std::size_t reached = 0, outside = 0;
+  double closest = std::numeric_limits<double>::infinity();
+  // n = 200..209: a drone 40 % faster, outside the model's class, must escape (the
+  // oracle can fail).
+  std::size_t escaped = 0;
+  for (int n = 0; n < 210; ++n) {
+    const bool wrong = n >= 200;
+    SimulatorSettings sim;
+    sim.seed = 1000 + static_cast<std::uint64_t>(n);
+    for (std::size_t i = 0; i < 3; ++i) {
+      sim.dynamics.axes[i] = {(wrong ? 1.4 : 1.0) * l.k[i].lb(), l.tau[i].lb(), 1, 0.8};
+    }
+    // On the simulator's 1 ms grid, inside [0.27, 0.29] with a step to spare.
+    sim.dynamics.latency_s = 0.001 * static_cast<double>(std::uniform_int_distribution<int>(271, 289)(rng));
+    sim.dynamics.yaw_offset_rad = l.heading.lb();
+    sim.dynamics.drag = 0.0;
+    sim.wind.steady_max = 0.0002;  // (0.0002 + 0.0001) / min tau (0.3375 s) < 0.001 m/s^2
+    sim.wind.gust_max = 0.0001;
+    sim.mocap.noise = 0.001;
+    sim.mocap.drop_probability = 0.0;
+    sim.max_duration_s = c.flight_time_s + 1.0;
+    const SimulatedFlight f = simulate_flight(r.path, pi, sim);
+    if (wrong) {
+      for (std::size_t k = 0; k < f.log.samples.size() && k < c.steps.size(); ++k) {
+        const Vec3 w = *f.log.samples[k].truth;
+        for (int i = 0; i < 3; ++i) escaped += !c.steps[k].over[static_cast<std::size_t>(i)].contains(w[i]);
+      }
+      continue;
+    }
+    if (f.reached_goal) ++reached;
+    for (std::size_t k = 0; k < f.log.samples.size() && k < c.steps.size(); ++k) {
+      const Vec3 w = *f.log.samples[k].truth;
+      for (int i = 0; i < 3; ++i) {
+        if (!c.steps[k].over[static_cast<std::size_t>(i)].contains(w[i])) ++outside;
+      }
+      for (std::size_t o = 0; o < scene.obstacles.size(); ++o) {
+        const AlignedBox& b = scene.obstacles[o].box;
+        const Vec3 q{std::clamp(w.x, b.min.x, b.max.x), std::clamp(w.y, b.min.y, b.max.y),
+                     std::clamp(w.z, b.min.z, b.max.z)};
+        closest = std::min(closest, distance(w, q));
+      }
+    }
+    EXPECT_LE(f.log.samples.size(), c.steps.size() + 1) << "flight " << n << " outlasted its certificate";
+  }
+  std::printf("200 simulated flights: %zu reached the goal, %zu coordinates outside the certificate, closest %.3f m "
+              "to an obstacle (certified clearance %.3f m beyond the inflation); a drone 40 %% faster: %zu outside\n",
+              reached, outside, closest, c.clearance_m, escaped);
+  EXPECT_EQ(outside, 0u);
+  EXPECT_EQ(reached, 200u);
+  EXPECT_GT(escaped, 0u);
+  EXPECT_GT(closest, 0.5 * scene.inflation);
+}
+
 TEST(CertifyingTree, MoreIterationsNeverGiveADearerPlan) {
   const Scene scene = small(hall(true));
   const UncertainModel m = narrow_model();
