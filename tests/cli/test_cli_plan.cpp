@@ -232,9 +232,10 @@ TEST(CliPlan, RepairsAFlightBesideAPostAndTheMonitorConfirmsIt) {
 
 TEST(CliPlan, TheCertifyingTreePlansAroundAPostAndTheMonitorConfirmsItsCertificate) {
   // certification/certifying_tree.hpp through the CLI: a post on the straight
-  // flight in an arena of the U2IS lab's size, the narrow model of the test above.
+  // flight in an arena of the U2IS lab's size, the shipped narrow model.
   const fs::path d = temp_dir();
-  const fs::path scene = d / "post.yaml", gap = d / "gap.yaml", model = d / "narrow.yaml", out = d / "tree.csv",
+  const fs::path model = fs::path(TUBEWATCH_SOURCE_DIR) / "examples/models/tello-u2is-narrow.yaml";
+  const fs::path scene = d / "post.yaml", gap = d / "gap.yaml", out = d / "tree.csv",
                  cert = d / "tree.json", none = d / "none.csv";
   std::ofstream(scene) << "arena: {min: [-1, -1.5, 0], max: [2.2, 1.5, 2]}\n"
                           "obstacles: [{name: post, min: [0.5, -0.1, 0], max: [0.7, 0.1, 2]}]\n"
@@ -244,10 +245,6 @@ TEST(CliPlan, TheCertifyingTreePlansAroundAPostAndTheMonitorConfirmsItsCertifica
                         "obstacles: [{name: wall-left, min: [0.5, -1.5, 0], max: [0.7, -0.13, 2]},\n"
                         "            {name: wall-right, min: [0.5, 0.13, 0], max: [0.7, 1.5, 2]}]\n"
                         "inflation: 0.12168\nstart: [0, 0, 1]\ngoal: [1.2, 0, 1]\n";
-  UncertainModel m = airframe_at_midpoints();
-  for (Interval& b : std::get<LagVelocityModel>(m.dynamics).beta_v) b = Interval(-0.001, 0.001);
-  m.sensor_box_m = 0.001;
-  save_model(m, model);
   const std::string args = " --planner certifying --certify --zonotope --model '" + model.string() +
                            "' --spacing 0 --first-solution --seed 2 --json";
   CliRun r = run_cli("plan --scene '" + scene.string() + "' --out '" + out.string() + "' --certificate '" +
