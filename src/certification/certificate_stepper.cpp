@@ -101,16 +101,18 @@ CertificateStepper::CertificateStepper(const Scene& scene, const UncertainModel&
   if (settings.sent_before) {
     sent = *settings.sent_before;
     for (std::size_t k = 0; k < sent.size(); ++k) {
-      bool finite = std::isfinite(sent[k].t) && sent[k].t <= 0.0 && (k == 0 || sent[k - 1].t <= sent[k].t);
+      bool finite = std::isfinite(sent[k].t) && sent[k].t <= settings.start_time_s &&
+                    (k == 0 || sent[k - 1].t <= sent[k].t);
       for (const Interval& u : sent[k].u) finite = finite && !u.is_empty() && u.is_bounded();
-      if (!finite) throw SettingError("certify: sent_before must be bounded commands at increasing times <= 0");
+      if (!finite) throw SettingError("certify: sent_before must be bounded commands at increasing times <= start_time_s");
     }
   } else if (model.is_lag()) {
     const double l_hi = model.lag().latency.ub();
-    sent.push_back({(Interval(0.0) - Interval(l_hi)).lb(), {Interval(0.0), Interval(0.0), Interval(0.0)}});
+    sent.push_back({(Interval(settings.start_time_s) - Interval(l_hi)).lb(), {Interval(0.0), Interval(0.0), Interval(0.0)}});
   }
-  stepper_.reset(OpenLoopPropagator(model, cert_.start_box, cert_.start_velocity), PiState<Interval>{}, first, 0.0,
-                 sent);
+  // The tube's clock is the scene's (moving obstacles, the commands' send times).
+  stepper_.reset(OpenLoopPropagator(model, cert_.start_box, cert_.start_velocity), PiState<Interval>{}, first,
+                 settings.start_time_s, sent);
   if (stepper_.all_finished()) {
     status_ = Status::kCertified;
     cert_.certified = true;

@@ -337,8 +337,8 @@ MissionResult run_mission(const Scene& scene, const UncertainModel& model, const
     std::vector<Vec3> next;
     if (st.certify) {
       // Certified replanning from the monitor's state at this measurement (the
-      // start set of the new certificate): its boxes, and the commands sent,
-      // on the certificate's clock (0 = now).
+      // start set of the new certificate): its boxes, and the commands sent, at
+      // their own times (the certificate runs on the mission's clock from t).
       if (monitor->last_measurement_time() != t) continue;  // no fresh state: wait for one
       if (r.replans >= st.max_replans) {
         event(t, "no-safe-plan", "replan budget (" + std::to_string(st.max_replans) + ") spent");
@@ -349,8 +349,7 @@ MissionResult run_mission(const Scene& scene, const UncertainModel& model, const
         cs.start_box = monitor->anchor().position();
         cs.start_velocity = monitor->anchor().velocity();
         std::vector<SentCommand> sent = monitor->commands_sent();
-        for (SentCommand& c : sent) c.t = (Interval(c.t) - Interval(t)).lb();
-        std::erase_if(sent, [](const SentCommand& c) { return c.t > 0.0; });
+        std::erase_if(sent, [t](const SentCommand& c) { return c.t > t; });
         cs.sent_before = std::move(sent);
         next = certified_plan(measured, t, r.replans, cs, {});
       }

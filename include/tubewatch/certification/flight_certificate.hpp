@@ -62,11 +62,13 @@ struct CertificateSettings {
   /// these boxes replace path[0] +- start_half_width_m and +- start_speed_m_s.
   std::optional<PositionBox> start_box;
   std::optional<IntervalVector3> start_velocity;
-  /// The commands sent before the start (times relative to the start, in time
-  /// order, the last at most 0; one sent at exactly 0 is the first period's
-  /// command, as the controller already sent it): a drone taken over in flight
-  /// (mission --certify replans from the online monitor's state). nullopt: the
-  /// hovering drone's zero command, in force from -latency.
+  /// The commands sent before the start, on the scene's clock (as start_time_s;
+  /// in time order, the last at most start_time_s; one sent at exactly
+  /// start_time_s is the first period's command, as the controller already sent
+  /// it): a drone taken over in flight (mission --certify replans from the online
+  /// monitor's state, whose times these are: no clock is shifted, so no send time
+  /// is rounded). nullopt: the hovering drone's zero command, in force from
+  /// start_time_s - latency.
   std::optional<std::vector<SentCommand>> sent_before;
   /// The flight's start time on the scene's clock (s): where moving obstacles are.
   double start_time_s = 0.0;
