@@ -90,6 +90,12 @@ TEST(MissionScenario, CertifiedFliesItsFirstPlanWithItsCertificate) {
   EXPECT_EQ(r.replans, 0u);
 }
 
+TEST(MissionScenario, CertifiedModeHoldsWhenAGustLeavesTheModel) {
+  const MissionResult r = run("certified-gust.yaml");
+  check_expectations("certified-gust.yaml", r);
+  EXPECT_EQ(r.plans.size(), 1u);  // the replan found nothing to certify: nothing else flown
+}
+
 TEST(MissionScenario, DeterministicForASeed) {
   const MissionResult a = run("moving-obstacle.yaml"), b = run("moving-obstacle.yaml");
   EXPECT_EQ(a.events.size(), b.events.size());
