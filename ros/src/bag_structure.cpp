@@ -2,6 +2,7 @@
 // Plain C++ (compiled as C++17 with the io half): no ROS header is needed to walk the records.
 #include "tubewatch_ros/bag_structure.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -221,22 +222,65 @@ class Walker {
     if (data_len > kMaxChunkBytes) fail(at, "compressed chunk of " + std::to_string(data_len) + " bytes");
     std::string packed(data_len, '\0');
     if (data_len > 0 && !src_.read(data_at, packed.data(), data_len)) fail(at, "cannot read a chunk");
-    std::string plain(size, '\0');
-    unsigned int out = static_cast<unsigned int>(size);
+    // Streamed into a buffer that grows with the output (never past size + 1, to
+    // see a chunk that decompresses to more than it declares): a declared size
+    // alone allocates nothing, so a few bytes declaring 64 MiB cost what they hold.
+    std::string plain;
+    std::size_t produced = 0;
+    auto room = [&]() -> bool {  // more output space; false once past size + 1
+      if (plain.size() > size) return false;
+      const std::size_t grown = std::min<std::uint64_t>(std::max<std::size_t>(2 * plain.size(), 1 << 16), size + 1);
+      plain.resize(grown);
+      return true;
+    };
     if (c->second == "bz2") {
-      const int rc = BZ2_bzBuffToBuffDecompress(plain.data(), &out, packed.data(),
-                                                static_cast<unsigned int>(data_len), 0, 0);
-      if (rc != BZ_OK) fail(at, "bz2 chunk does not decompress to its declared size (bzip2 error " + std::to_string(rc) + ")");
+      bz_stream z{};
+      if (BZ2_bzDecompressInit(&z, 0, 0) != BZ_OK) fail(at, "bz2: cannot start the decompression");
+      z.next_in = packed.data();
+      z.avail_in = static_cast<unsigned int>(data_len);
+      int rc = BZ_OK;
+      while (rc == BZ_OK) {
+        if (produced == plain.size() && !room()) break;
+        z.next_out = plain.data() + produced;
+        z.avail_out = static_cast<unsigned int>(plain.size() - produced);
+        const unsigned int before = z.avail_out, in_before = z.avail_in;
+        rc = BZ2_bzDecompress(&z);
+        produced += before - z.avail_out;
+        if (rc == BZ_OK && z.avail_in == 0 && in_before == 0 && before == z.avail_out) break;  // cut short
+      }
+      BZ2_bzDecompressEnd(&z);
+      if (rc != BZ_STREAM_END && rc != BZ_OK) {
+        fail(at, "bz2 chunk does not decompress (bzip2 error " + std::to_string(rc) + ")");
+      }
+      if (rc != BZ_STREAM_END && produced <= size) fail(at, "bz2 chunk is cut short");
     } else if (c->second == "lz4") {
-      const int rc = roslz4_buffToBuffDecompress(packed.data(), static_cast<unsigned int>(data_len), plain.data(), &out);
-      if (rc != ROSLZ4_OK) fail(at, "lz4 chunk does not decompress to its declared size (lz4 error " + std::to_string(rc) + ")");
+      roslz4_stream z{};
+      z.input_next = packed.data();
+      z.input_left = static_cast<int>(data_len);
+      if (roslz4_decompressStart(&z) != ROSLZ4_OK) fail(at, "lz4: cannot start the decompression");
+      int rc = ROSLZ4_OK;
+      for (;;) {
+        if (produced == plain.size() && !room()) break;
+        z.output_next = plain.data() + produced;
+        z.output_left = static_cast<int>(plain.size() - produced);
+        const int before = z.output_left, in_before = z.input_left;
+        rc = roslz4_decompress(&z);
+        produced += static_cast<std::size_t>(before - z.output_left);
+        if (rc == ROSLZ4_STREAM_END || (rc < 0 && rc != ROSLZ4_OUTPUT_SMALL)) break;
+        if (z.input_left == 0 && in_before == 0 && before == z.output_left) break;  // cut short
+      }
+      roslz4_decompressEnd(&z);
+      if (rc < 0 && rc != ROSLZ4_OUTPUT_SMALL) fail(at, "lz4 chunk does not decompress (lz4 error " + std::to_string(rc) + ")");
+      if (rc != ROSLZ4_STREAM_END && produced <= size) fail(at, "lz4 chunk is cut short");
     } else {
       fail(at, "chunk compression " + quote_text(c->second) + " (expected none, bz2 or lz4)");
     }
-    if (out != size) {
-      fail(at, "compressed chunk decompresses to " + std::to_string(out) + " bytes, not its declared " +
-                   std::to_string(size));
+    if (produced != size) {
+      fail(at, produced > size ? "compressed chunk decompresses to more than its declared " + std::to_string(size) + " bytes"
+                               : "compressed chunk decompresses to " + std::to_string(produced) + " bytes, not its declared " +
+                                     std::to_string(size));
     }
+    plain.resize(size);
     const Bytes file = src_;
     src_ = Bytes{nullptr, &plain, at};
     walk(0, size, /*top=*/false);
