@@ -22,17 +22,22 @@ fi
 skip=long
 # Under the sanitizers, the browser test (label browser: a web page in Chromium) is
 # left out; the plain build runs it.
-# Three of the slowest tests under the sanitizers (25-53 s each there) are left out
+# Six of the slowest tests under the sanitizers (24-53 s each there) are left out
 # of that run only, to keep .ci/run under 30 minutes on 2 cores (issue 13); the plain
 # run has them, and the sanitizer run covers their code through faster tests:
 #   DroneModel.ZonotopeClosedLoopContainsTheTrueFlight (the zonotope: FlightCertificate.*),
 #   DroneModel.IdentificationIsPhysicalProvedAndCrossValidated (identify_drone:
 #     DroneModel.AirframeIntervalsSpanTheFitsWithoutEachBlock, CliIdentify.*),
-#   CliPlan.CertifiesAndTheMonitorReChecksTheCertificate (the library: CertificateFile.*).
+#   CliPlan.CertifiesAndTheMonitorReChecksTheCertificate (the library: CertificateFile.*),
+#   MissionCertified.ReachesTheGoalWithoutContactOrAlarmForSeeds1To5 (34 s there; seed 1:
+#     MissionScenario.CertifiedFliesItsFirstPlanWithItsCertificate),
+#   CertifyingTree.MoreIterationsNeverGiveADearerPlan (28 s; the tree: CertifyingTree.*),
+#   MissionScenario.CertifiedModeHoldsWhenAGustLeavesTheModel (24 s; the replan's start
+#     set: MissionCertified.AReplanFromTheMonitorsStateInFlightHolds).
 exclude=()
 if [[ "$dir" == build-asan ]]; then
   skip="long|browser"
-  exclude=(-E "^(DroneModel\.ZonotopeClosedLoopContainsTheTrueFlight|DroneModel\.IdentificationIsPhysicalProvedAndCrossValidated|CliPlan\.CertifiesAndTheMonitorReChecksTheCertificate)$")
+  exclude=(-E "^(DroneModel\.ZonotopeClosedLoopContainsTheTrueFlight|DroneModel\.IdentificationIsPhysicalProvedAndCrossValidated|CliPlan\.CertifiesAndTheMonitorReChecksTheCertificate|MissionCertified\.ReachesTheGoalWithoutContactOrAlarmForSeeds1To5|CertifyingTree\.MoreIterationsNeverGiveADearerPlan|MissionScenario\.CertifiedModeHoldsWhenAGustLeavesTheModel)$")
 fi
 cmake -S . -B "$dir" "${opts[@]}" >/dev/null
 cmake --build "$dir" -j2
