@@ -113,10 +113,24 @@ class Search {
     examples_.emplace(k, reason);
   }
 
+  // A node's tube (`from`; none for the root: a fresh one from the start set)
+  // continued along `path`.
+  std::optional<CertificateStepper> continued(const std::optional<CertificateStepper>& from,
+                                              const std::vector<Vec3>& path) const {
+    std::optional<CertificateStepper> s;
+    if (from) {
+      s = *from;
+      s->extend(path);
+    } else {
+      s.emplace(scene_, model_, pi_, path, cs_);
+    }
+    return s;
+  }
+
   // n's tube (`from`, on the path `prefix` = root ... n; none for the root)
   // continued towards q, as the node q's tube: stopped before the first control
   // period at which a branch may switch past q (CertificateStepper::may_pass), so
-  // the placeholder beyond q is never flown: the tube depends on root ... q only,
+  // the way point x beyond q is never flown: the tube depends on root ... q only,
   // and continues towards any child. nullopt when a period before that fails the
   // certificate's tests, or no branch comes near q within max_edge_s. When the
   // guess misses (a branch passed q at a period may_pass let through), the tube
@@ -126,17 +140,8 @@ class Search {
     ++tried_;
     std::vector<Vec3> path = prefix;
     path.push_back(q);
-    path.push_back(2.0 * q - prefix.back());  // the placeholder beyond q
-    auto start = [&]() {
-      std::optional<CertificateStepper> s;
-      if (from) {
-        s = *from;
-        s->extend(path);
-      } else {
-        s.emplace(scene_, model_, pi_, path, cs_);
-      }
-      return s;
-    };
+    path.push_back(2.0 * q - prefix.back());  // x, beyond q, never flown (file comment)
+    auto start = [&]() { return continued(from, path); };
     const std::size_t idx = prefix.size();
     std::optional<CertificateStepper> s = start();
     const double t0 = s->elapsed_s();
@@ -147,7 +152,7 @@ class Search {
         return s;
       }
       const CertificateStepper::Status st = s->step();
-      // A period in which a branch flies beyond q depends on the placeholder: its
+      // A period in which a branch flies beyond q depends on x: its
       // verdict is not q's (the children's extensions check that period again).
       if (s->max_planned_index() > idx || st == CertificateStepper::Status::kCertified) break;
       if (st == CertificateStepper::Status::kFailed) {
@@ -171,13 +176,7 @@ class Search {
     ++tried_;
     std::vector<Vec3> path = prefix;
     path.push_back(scene_.goal);
-    std::optional<CertificateStepper> s;
-    if (from) {
-      s = *from;
-      s->extend(std::move(path));
-    } else {
-      s.emplace(scene_, model_, pi_, std::move(path), cs_);
-    }
+    std::optional<CertificateStepper> s = continued(from, path);
     while (s->step() == CertificateStepper::Status::kFlying) {
     }
     if (s->certificate().certified) {

@@ -40,11 +40,11 @@ void expect_same_tube(const FlightCertificate& a, const FlightCertificate& b) {
   EXPECT_EQ(a.clearance_m, b.clearance_m);
 }
 
-// Flies start -> a with a placeholder beyond a until every branch flies to a,
+// Flies start -> a -> b with a way point `beyond` after b until every branch flies to b,
 // then continues the same tube on start -> a -> goal: the tube must be exactly
 // the fresh certification's of start -> a -> goal (rebind's claim), with boxes
-// and with the zonotope, and whatever the placeholder.
-void check_continuation(bool zonotope, Vec3 placeholder) {
+// and with the zonotope, and whatever `beyond` is.
+void check_continuation(bool zonotope, Vec3 beyond) {
   const UncertainModel m = narrow_model();
   const PiSettings pi = controller();
   CertificateSettings cs;
@@ -52,7 +52,7 @@ void check_continuation(bool zonotope, Vec3 placeholder) {
   const Vec3 start{0, 0, 1}, a{0.6, -0.5, 1}, b{1.2, 0, 1}, goal{1.0, 0.6, 1};
   Scene empty = hall();
   empty.obstacles.clear();
-  CertificateStepper s(empty, m, pi, {start, a, b, placeholder}, cs);
+  CertificateStepper s(empty, m, pi, {start, a, b, beyond}, cs);
   while (s.min_planned_index() < 2 && s.step() == CertificateStepper::Status::kFlying) {
   }
   if (s.status() != CertificateStepper::Status::kFlying || s.max_planned_index() != 2) {

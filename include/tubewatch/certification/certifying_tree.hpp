@@ -8,15 +8,13 @@
 // flight along it is proved.
 //
 // A node is a way point p with the certificate's tube of the flight root ... p
-// so far (a CertificateStepper), stopped at the first control period at which
-// every way point branch flies to p (has switched away from p's parent). An
-// edge n -> q is proved by continuing n's tube (a copy) along the path
-// root ... n, q, x, where x = 2q - n is a placeholder beyond q: every period
-// passes the certificate's tests (no inflated obstacle, inside the shrunk
-// arena; flight_certificate.hpp), until every branch flies to q; and no branch
-// has yet switched past q (else q's tube already depends on the placeholder:
-// the edge is refused as too short). Why the placeholder: a way point's reach
-// margin depends on whether it is the last one before the goal
+// so far (a CertificateStepper), stopped just before the first control period
+// at which a branch may switch past p (CertificateStepper::may_pass). An edge
+// n -> q is proved by continuing n's tube (a copy) along the path
+// root ... n, q, x, where x = 2q - n is a way point beyond q that is never
+// flown: every period passes the certificate's tests (no inflated obstacle,
+// inside the shrunk arena; flight_certificate.hpp) until that stop. Why x: a way
+// point's reach margin depends on whether it is the last one before the goal
 // (waypoint_tracker.hpp), so n must be flown as an inner way point; q's own
 // margin is not used before the stop. The goal is tried from a node n along
 // root ... n, goal, until every branch has reached it.
