@@ -13,8 +13,18 @@
 // deserializer's StreamOverrunException (a message shorter than its type) escaped
 // as an uncaught exception. read_bag_records now checks every length and position
 // first (tubewatch_ros/bag_structure.hpp) and turns every ros::Exception into an
-// InputError naming the topic and the message. The target is slow (about 300
-// executions a second: a file written and a bag opened per input).
+// InputError naming the topic and the message.
+//
+// Speed: each rosbag::Bag owns a pluginlib loader, and opening a bag creates its
+// encryptor plugin, so every input dlopen()ed librosbag_default_encryption_plugins
+// and dlclose()d it when the bag went away: relocation, static destructors, and
+// LeakSanitizer set off by the unload (126 executions a second with a 622-input
+// corpus, 2026-12-22). One bag kept alive for the whole run, holding the same
+// plugin, keeps the library loaded, so each input's open only finds it there: about
+// 1,100 a second on the same corpus, leak check on. The inputs still go through the
+// same open and read as the CLI's; only the library's lifetime changes. Most of
+// what is left is bzip2's 3.6 MB decompressor per bz2 chunk, allocated twice (the
+// structure check, then rosbag), and the file written per input.
 #include <unistd.h>
 
 #include <cstddef>
@@ -22,6 +32,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+
+#include <rosbag/bag.h>
 
 #include "tubewatch/core/error.hpp"
 #include "tubewatch_ros/flight_bag.hpp"
@@ -35,6 +47,13 @@ const std::filesystem::path& bag_path() {
 }
 
 }  // namespace
+
+extern "C" int LLVMFuzzerInitialize(int* /*argc*/, char*** /*argv*/) {
+  // Holds the encryptor plugin (and so its shared library) for the process's life.
+  static rosbag::Bag keeper;
+  keeper.setEncryptorPlugin("rosbag/NoEncryptor");
+  return 0;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::FILE* f = std::fopen(bag_path().c_str(), "wb");

@@ -177,16 +177,12 @@ run_one() {  # target; writes logs/<t>.log and logs/<t>.rc
   local len="$max_len"
   if [[ -z "$len" && ( "$t" == rosbag || "$t" == ulog ) ]]; then len=16384; elif [[ -z "$len" ]]; then len=4096; fi
   # rosbag reads files only, so fuzz_rosbag writes each input to a file and opens it
-  # as a bag: on a tmpfs (/dev/shm) when there is one, and without libFuzzer's leak
-  # check after every input whose mallocs and frees differ, which rosbag's caches
-  # set off at nearly every input (LeakSanitizer scanning the heap was most of the
-  # time: 3-4x fewer executions). Leaks are still reported at the run's end.
-  local extra=() tmp="${TMPDIR:-/tmp}"
-  if [[ "$t" == rosbag ]]; then
-    extra=(-detect_leaks=0)
-    if [[ -d /dev/shm && -w /dev/shm ]]; then tmp=/dev/shm; fi
-  fi
-  TMPDIR="$tmp" "$bin" -max_len="$len" -rss_limit_mb=1024 -timeout=1 "${limits[@]}" "${extra[@]}" \
+  # as a bag: on a tmpfs (/dev/shm) when there is one. (Its leak check, once off
+  # because rosbag's plugin unload set it off at nearly every input, is back on:
+  # the target now keeps the plugin loaded, fuzz/fuzz_rosbag.cpp says how.)
+  local tmp="${TMPDIR:-/tmp}"
+  if [[ "$t" == rosbag && -d /dev/shm && -w /dev/shm ]]; then tmp=/dev/shm; fi
+  TMPDIR="$tmp" "$bin" -max_len="$len" -rss_limit_mb=1024 -timeout=1 "${limits[@]}" \
     -dict="fuzz/$t.dict" -artifact_prefix="$art/" "$corpus" "${dirs[@]}" \
     >"$out/logs/$t.log" 2>&1 || rc=$?
   echo "$rc" >"$out/logs/$t.rc"
