@@ -22,7 +22,7 @@ fi
 skip=long
 # Under the sanitizers, the browser test (label browser: a web page in Chromium) is
 # left out; the plain build runs it.
-# Six of the slowest tests under the sanitizers (24-53 s each there) are left out
+# Nine of the slowest tests under the sanitizers (18-53 s each there) are left out
 # of that run only, to keep .ci/run under 30 minutes on 2 cores (issue 13); the plain
 # run has them, and the sanitizer run covers their code through faster tests:
 #   DroneModel.ZonotopeClosedLoopContainsTheTrueFlight (the zonotope: FlightCertificate.*),
@@ -33,11 +33,18 @@ skip=long
 #     MissionScenario.CertifiedFliesItsFirstPlanWithItsCertificate),
 #   CertifyingTree.MoreIterationsNeverGiveADearerPlan (28 s; the tree: CertifyingTree.*),
 #   MissionScenario.CertifiedModeHoldsWhenAGustLeavesTheModel (24 s; the replan's start
-#     set: MissionCertified.AReplanFromTheMonitorsStateInFlightHolds).
+#     set: MissionCertified.AReplanFromTheMonitorsStateInFlightHolds),
+#   CliPlan.RepairsAFlightBesideAPostAndTheMonitorConfirmsIt (26 s; the repair:
+#     PathRepair.*; the CLI's certificate and re-check: CertificateFile.*),
+#   CliPlan.TheCertifyingTreePlansAroundAPostAndTheMonitorConfirmsItsCertificate (18 s;
+#     the tree: CertifyingTree.*),
+#   DroneModel.HeldOutRealFlightHoldsAt3sOpenLoop (23 s; the identification and the
+#     open loop it scores: DroneModel.AirframeIntervalsSpanTheFitsWithoutEachBlock,
+#     CliIdentify.*).
 exclude=()
 if [[ "$dir" == build-asan ]]; then
   skip="long|browser"
-  exclude=(-E "^(DroneModel\.ZonotopeClosedLoopContainsTheTrueFlight|DroneModel\.IdentificationIsPhysicalProvedAndCrossValidated|CliPlan\.CertifiesAndTheMonitorReChecksTheCertificate|MissionCertified\.ReachesTheGoalWithoutContactOrAlarmForSeeds1To5|CertifyingTree\.MoreIterationsNeverGiveADearerPlan|MissionScenario\.CertifiedModeHoldsWhenAGustLeavesTheModel)$")
+  exclude=(-E "^(DroneModel\.ZonotopeClosedLoopContainsTheTrueFlight|DroneModel\.IdentificationIsPhysicalProvedAndCrossValidated|CliPlan\.CertifiesAndTheMonitorReChecksTheCertificate|MissionCertified\.ReachesTheGoalWithoutContactOrAlarmForSeeds1To5|CertifyingTree\.MoreIterationsNeverGiveADearerPlan|MissionScenario\.CertifiedModeHoldsWhenAGustLeavesTheModel|CliPlan\.RepairsAFlightBesideAPostAndTheMonitorConfirmsIt|CliPlan\.TheCertifyingTreePlansAroundAPostAndTheMonitorConfirmsItsCertificate|DroneModel\.HeldOutRealFlightHoldsAt3sOpenLoop)$")
 fi
 cmake -S . -B "$dir" "${opts[@]}" >/dev/null
 cmake --build "$dir" -j2
