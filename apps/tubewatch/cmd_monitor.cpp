@@ -53,6 +53,7 @@ struct MonitorOptions {
   std::string integrator = "exact";
   std::string closed_loop_set = "box";
   std::size_t sampled_flights = 0;
+  std::size_t airframe_splits = 1;
   std::uint64_t seed = 1;
   std::vector<std::string> given;  ///< the options given on the command line (for --online's checks)
 
@@ -68,6 +69,7 @@ constexpr std::pair<const char*, const char*> kNotOnline[] = {
     {"--comparison-offset", "a replay hypothesis of the open-loop log monitor, docs/paper-table.md"},
     {"--restart-rate", "a replay hypothesis of the open-loop log monitor, docs/paper-table.md"},
     {"--compare-start", "a replay hypothesis of the open-loop log monitor, docs/paper-table.md"},
+    {"--airframe-splits", "the online monitor keeps the model's whole parameter box"},
 };
 
 // --sensor-box when given, else the box the model was identified with (its file's
@@ -333,6 +335,7 @@ void run_monitor(const MonitorOptions& o) {
   st.closed_loop.zonotope = closed_loop_set_is_zonotope(o.closed_loop_set);
   if (!o.path.empty()) st.closed_loop.path = read_path_csv(o.path);
   st.integrator = o.integrator;
+  st.airframe_splits = o.airframe_splits;
   if (o.sampled_flights > 0 && st.mode != MonitorMode::kClosedLoop) {
     throw SettingError("--sampled-flights: closed loop only (--mode closed-loop)");
   }
@@ -403,6 +406,7 @@ void run_monitor(const MonitorOptions& o) {
     j["inflation_m"] = st.inflation_m.value_or(scene.inflation);
     j["sensor_box_m"] = st.sensor_box_m;
     j["integrator"] = st.integrator;
+    j["airframe_splits"] = st.airframe_splits;
     j["runtime_s"] = r.runtime_s;
     if (!report_path.empty()) j["report"] = report_path;
     std::cout << j.dump(2) << '\n';
@@ -492,6 +496,11 @@ const Registration register_monitor{{40, "monitor", "Monitor a flight log with g
                                          "(monitoring/sampled_tube.hpp); 0: off")
                               ->capture_default_str();
                           sub.add_option("--seed", o->seed, "Seed of the sampled flights")->capture_default_str();
+                          sub.add_option("--airframe-splits", o->airframe_splits,
+                                         "Drone model: cut each axis' [tau] into N parts and monitor with the "
+                                         "union of the N^3 sub-models' tubes (monitoring/airframe_split.hpp; "
+                                         "tighter, N^3 times the work); 1: off")
+                              ->capture_default_str();
                           sub.add_option("--closed-loop-set", o->closed_loop_set,
                                          "Closed loop: the set propagated, box or zonotope (the drone model's "
                                          "zonotope, zonotope_closed_loop.hpp)")

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "tubewatch/core/error.hpp"
+#include "tubewatch/monitoring/airframe_split.hpp"
 #include "tubewatch/monitoring/closed_loop_tube.hpp"
 #include "tubewatch/monitoring/obstacle_sets.hpp"
 #include "tubewatch/models/model_flow.hpp"
@@ -56,6 +57,9 @@ void MonitorSettings::validate() const {
       throw SettingError("reach-margin: must be >= 0 m");
     }
     if (c.max_branches < 1) throw SettingError("max_branches: must be >= 1");
+  }
+  if (airframe_splits < 1 || airframe_splits > 16) {
+    throw SettingError("airframe-splits: must be between 1 and 16");
   }
   if (parse_propagator(integrator)) {  // throws SettingError on an unknown name
     if (mode != MonitorMode::kOpenLoop) {
@@ -187,10 +191,49 @@ MonitoredTube open_loop_tube(const FlightLog& log, const ObstacleSets& obstacles
 
 }  // namespace
 
+namespace {
+
+/// The horizon's scores and verdicts from its tubes.
+void summarise(HorizonResult& r) {
+  r.scores = score(r.tubes);
+  for (const MonitoredTube& t : r.tubes) {
+    if (t.collision.possible) {
+      r.collision = true;
+      if (t.collision.first_t < r.first_collision_t) {
+        r.first_collision_t = t.collision.first_t;
+        r.first_collision_obstacle = t.collision.obstacle;
+      }
+      r.max_depth_m = std::max(r.max_depth_m, t.collision.depth_m);
+    }
+    r.may_leave_arena = r.may_leave_arena || t.may_leave_arena;
+  }
+}
+
+
+}  // namespace
+
 HorizonResult monitor_horizon(const FlightLog& log, const Scene& scene, const UncertainModel& model,
                               const MonitorSettings& settings, double horizon_s) {
   settings.validate();
   model.validate();
+  if (settings.airframe_splits > 1) {
+    // The union of the sub-models' tubes (airframe_split.hpp: why it encloses the
+    // model's flights). Each sub-model keeps the warm-up of the whole model, whose
+    // latency it shares, so the tubes start at the same samples.
+    MonitorSettings one = settings;
+    one.airframe_splits = 1;
+    one.warm_up_s = settings.warm_up_s.value_or(warm_up_for(model));
+    std::vector<std::vector<MonitoredTube>> per_model;
+    for (const UncertainModel& m : split_airframe(model, settings.airframe_splits)) {
+      per_model.push_back(monitor_horizon(log, scene, m, one, horizon_s).tubes);
+    }
+    HorizonResult r;
+    r.horizon_s = horizon_s;
+    r.mode = settings.mode;
+    r.tubes = unite_tubes(per_model);
+    summarise(r);
+    return r;
+  }
   if (!(horizon_s > 0.0) || !std::isfinite(horizon_s)) {
     throw SettingError("horizon: must be a finite number of seconds > 0");
   }
@@ -235,18 +278,7 @@ HorizonResult monitor_horizon(const FlightLog& log, const Scene& scene, const Un
     }
   }
 
-  r.scores = score(r.tubes);
-  for (const MonitoredTube& t : r.tubes) {
-    if (t.collision.possible) {
-      r.collision = true;
-      if (t.collision.first_t < r.first_collision_t) {
-        r.first_collision_t = t.collision.first_t;
-        r.first_collision_obstacle = t.collision.obstacle;
-      }
-      r.max_depth_m = std::max(r.max_depth_m, t.collision.depth_m);
-    }
-    r.may_leave_arena = r.may_leave_arena || t.may_leave_arena;
-  }
+  summarise(r);
   return r;
 }
 

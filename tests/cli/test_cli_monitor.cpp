@@ -136,6 +136,14 @@ TEST(CliMonitor, ErrorsExitNonZeroAndNameTheProblem) {
   r = run_cli("monitor --log '" + log.string() + "' --sensor-box -1");
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err.find("sensor-box"), std::string::npos) << r.err;
+  // The airframe split: only the drone model has one, and 1..16 parts.
+  r = run_cli("monitor --log '" + log.string() + "' --model paper --airframe-splits 2");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("airframe-splits"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  r = run_cli("monitor --log '" + log.string() + "' --model sim-drone --airframe-splits 17");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("airframe-splits"), std::string::npos) << r.err;
 }
 
 }  // namespace

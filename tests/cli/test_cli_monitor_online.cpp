@@ -167,6 +167,7 @@ TEST(CliMonitorOnline, OptionsThatMakeNoSenseOnlineAreErrors) {
            {"--restart-rate 100", "--restart-rate"},
            {"--compare-start", "--compare-start"},
            {"--integrator heun", "--integrator"},
+           {"--airframe-splits 2", "--airframe-splits"},
        }) {
     const CliRun r = run_cli(base + " " + extra);
     EXPECT_EQ(r.status, 2) << extra;

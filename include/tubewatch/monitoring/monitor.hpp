@@ -115,6 +115,10 @@ struct MonitorSettings {
   /// loop with the logged sample times only (not with closed loop or
   /// variant.nominal_dt_hz: SettingError).
   std::string integrator = "exact";
+  /// Drone model with constant parameters: each axis' [tau] is cut into this many
+  /// parts and the tube is the union of the parts^3 sub-models' tubes
+  /// (airframe_split.hpp: why sound; tighter, parts^3 times the work). 1: off.
+  std::size_t airframe_splits = 1;
 
   /// Throws SettingError naming the bad field.
   void validate() const;
@@ -138,6 +142,7 @@ struct Comparison {
   bool meets = false;       ///< measurement box and tube box share a point
   bool inside = false;      ///< measurement box inside the tube box
   double box_width_m = 0.0; ///< the tube box's largest side
+  PositionBox box{};        ///< the tube box compared with
 };
 
 struct CollisionVerdict {
@@ -190,7 +195,7 @@ inline Comparison compare_measurement(Observation o, bool contradicted, std::siz
                                       const PositionBox& mb, Vec3 p, const PositionBox& box) noexcept {
   const bool falsified = contradicted && o == Observation::kNoisy;
   return {sample, t, !falsified && boxes_meet(mb, box), !falsified && measurement_inside(o, mb, p, box),
-          largest_side(box)};
+          largest_side(box), box};
 }
 
 
