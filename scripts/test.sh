@@ -22,7 +22,7 @@ fi
 skip=long
 # Under the sanitizers, the browser test (label browser: a web page in Chromium) is
 # left out; the plain build runs it.
-# Nine of the slowest tests under the sanitizers (18-53 s each there) are left out
+# Ten of the slowest tests under the sanitizers (18-53 s each there) are left out
 # of that run only, to keep .ci/run under 30 minutes on 2 cores (issue 13); the plain
 # run has them, and the sanitizer run covers their code through faster tests:
 #   DroneModel.ZonotopeClosedLoopContainsTheTrueFlight (the zonotope: FlightCertificate.*),
@@ -40,11 +40,14 @@ skip=long
 #     the tree: CertifyingTree.*),
 #   DroneModel.HeldOutRealFlightHoldsAt3sOpenLoop (23 s; the identification and the
 #     open loop it scores: DroneModel.AirframeIntervalsSpanTheFitsWithoutEachBlock,
-#     CliIdentify.*).
+#     CliIdentify.*),
+#   IdentifyDroneSplit.ProvedUnderTheSplitMonitorAndHoldsOnAFlightItWasNotFittedTo (two
+#     identifications of the real flight, 10 s in the plain build; the split monitor:
+#     AirframeSplit.*, UniteTubes.*; the identification: as above).
 exclude=()
 if [[ "$dir" == build-asan ]]; then
   skip="long|browser"
-  exclude=(-E "^(DroneModel\.ZonotopeClosedLoopContainsTheTrueFlight|DroneModel\.IdentificationIsPhysicalProvedAndCrossValidated|CliPlan\.CertifiesAndTheMonitorReChecksTheCertificate|MissionCertified\.ReachesTheGoalWithoutContactOrAlarmForSeeds1To5|CertifyingTree\.MoreIterationsNeverGiveADearerPlan|MissionScenario\.CertifiedModeHoldsWhenAGustLeavesTheModel|CliPlan\.RepairsAFlightBesideAPostAndTheMonitorConfirmsIt|CliPlan\.TheCertifyingTreePlansAroundAPostAndTheMonitorConfirmsItsCertificate|DroneModel\.HeldOutRealFlightHoldsAt3sOpenLoop)$")
+  exclude=(-E "^(DroneModel\.ZonotopeClosedLoopContainsTheTrueFlight|DroneModel\.IdentificationIsPhysicalProvedAndCrossValidated|CliPlan\.CertifiesAndTheMonitorReChecksTheCertificate|MissionCertified\.ReachesTheGoalWithoutContactOrAlarmForSeeds1To5|CertifyingTree\.MoreIterationsNeverGiveADearerPlan|MissionScenario\.CertifiedModeHoldsWhenAGustLeavesTheModel|CliPlan\.RepairsAFlightBesideAPostAndTheMonitorConfirmsIt|CliPlan\.TheCertifyingTreePlansAroundAPostAndTheMonitorConfirmsItsCertificate|DroneModel\.HeldOutRealFlightHoldsAt3sOpenLoop|IdentifyDroneSplit\.ProvedUnderTheSplitMonitorAndHoldsOnAFlightItWasNotFittedTo)$")
 fi
 cmake -S . -B "$dir" "${opts[@]}" >/dev/null
 cmake --build "$dir" -j2

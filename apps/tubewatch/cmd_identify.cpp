@@ -31,6 +31,7 @@ struct IdentifyOptions {
   std::optional<std::size_t> stride;
   std::size_t blocks = 5;
   double margin_factor = 2.0;
+  std::size_t airframe_splits = 1;
   std::string airframe = "folds";
   bool split = false, json = false;
 };
@@ -77,6 +78,9 @@ void run_identify(const IdentifyOptions& o) {
   if (o.kind == "drone") {
     run_identify_drone(o);
     return;
+  }
+  if (o.airframe_splits != 1) {
+    throw SettingError("--airframe-splits: only the drone model (--model-kind drone) has an airframe to split");
   }
   IdentifySettings st;
   if (o.kind == "affine") {
@@ -203,6 +207,7 @@ void run_identify_drone(const IdentifyOptions& o) {
     throw SettingError("--airframe: expected folds or fit, got '" + o.airframe + "'");
   }
   st.fold_span = o.airframe == "folds";
+  st.airframe_splits = o.airframe_splits;
   st.validate();
   if (o.parameters != "per-sample" && o.parameters != "constant") {
     throw SettingError("--parameters: expected per-sample or constant, got '" + o.parameters + "'");
@@ -221,7 +226,8 @@ void run_identify_drone(const IdentifyOptions& o) {
   auto held_scores = [&](const UncertainModel& m) {
     std::vector<std::size_t> first(held_out.size(), 0), last;
     for (const FlightLog& l : held_out) last.push_back(l.samples.size());
-    return open_loop_scores_in(held_out, first, last, m, st.horizon_s, st.stride, st.sensor_box_m, warm_up);
+    return open_loop_scores_in(held_out, first, last, m, st.horizon_s, st.stride, st.sensor_box_m, warm_up,
+                               st.airframe_splits);
   };
   const PooledScores on_held = held_out.empty() ? PooledScores{} : held_scores(model);
   const LagVelocityModel& l = model.lag();
@@ -233,6 +239,7 @@ void run_identify_drone(const IdentifyOptions& o) {
     j["sensor_box_m"] = st.sensor_box_m;
     j["blocks"] = st.blocks;
     j["airframe"] = o.airframe;
+    j["airframe_splits"] = st.airframe_splits;
     j["warm_up_s"] = warm_up;
     j["out"] = o.out;
     j["training_logs"] = id.logs;
@@ -315,6 +322,11 @@ const Registration register_identify{{45, "identify",
                           sub.add_option("--airframe", o->airframe,
                                          "drone: the k, tau, latency and heading intervals around folds (the fit and "
                                          "the fits without one block each) or fit (the fit alone)")
+                              ->capture_default_str();
+                          sub.add_option("--airframe-splits", o->airframe_splits,
+                                         "drone: fit and prove [d] under the monitor's --airframe-splits N (each "
+                                         "axis' tau cut into N parts, monitoring/airframe_split.hpp); monitor "
+                                         "the model with the same N")
                               ->capture_default_str();
                           sub.add_option("--skip", o->skip, "Drop each log's first S seconds (e.g. an automatic take-off)");
                           sub.add_option("--horizon", o->horizon, "Tube horizon, s")->capture_default_str();

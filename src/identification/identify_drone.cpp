@@ -8,6 +8,7 @@
 #include <string>
 
 #include "tubewatch/core/error.hpp"
+#include "tubewatch/monitoring/airframe_split.hpp"
 #include "tubewatch/monitoring/monitor.hpp"
 #include "tubewatch/models/model_flow.hpp"
 #include "tubewatch/models/acting_commands.hpp"
@@ -32,6 +33,7 @@ void DroneIdentifySettings::validate() const {
   if (warm_up_s && (!(*warm_up_s >= 0.0) || !std::isfinite(*warm_up_s))) {
     throw SettingError("warm-up: must be a finite number of seconds >= 0");
   }
+  if (airframe_splits < 1 || airframe_splits > 16) throw SettingError("airframe-splits: must be between 1 and 16");
 }
 
 namespace {
@@ -103,23 +105,46 @@ struct LogData {
 class AxisProblem {
  public:
   /// acting[i]: the acting commands of log i under the structure's latency and heading.
+  /// tau_parts: the axis' [tau] cut into this many parts (split_airframe's
+  /// cuts), the tube the union of theirs (monitoring/airframe_split.hpp). In open
+  /// loop an axis' tube depends only on that axis' tau (the acting commands are
+  /// the log's), so the monitor's union over the parts^3 sub-models is, axis by
+  /// axis, the union over this axis' parts: a measurement lies in the union of
+  /// the product boxes exactly when each coordinate lies in its axis' union, and
+  /// a sub-model is refuted exactly when one of its axes' parts is.
   AxisProblem(const std::vector<LogData>& data, const std::vector<std::vector<IntervalVector3>>& acting_of,
-              const Structure& s, std::size_t axis, double r, double v_max)
-      : data_(&data), axis_(axis), r_(r), v_max_(v_max), k_(s.k[axis]), tau_(s.tau[axis]) {
+              const Structure& s, std::size_t axis, double r, double v_max, std::size_t tau_parts)
+      : data_(&data), axis_(axis), r_(r), v_max_(v_max), k_(s.k[axis]) {
+    UncertainModel whole;
+    LagVelocityModel wl;
+    wl.tau = s.tau;
+    wl.k = s.k;
+    whole.dynamics = wl;
+    whole.variation = ParameterVariation::kConstant;
+    for (const UncertainModel& m : split_airframe(whole, tau_parts)) {
+      const Interval t = m.lag().tau[axis];
+      if (std::find_if(taus_.begin(), taus_.end(), [&](const Interval& x) { return x.lb() == t.lb() && x.ub() == t.ub(); }) ==
+          taus_.end()) {
+        taus_.push_back(t);
+      }
+    }
+    coeff_.resize(taus_.size());
     for (std::size_t li = 0; li < data.size(); ++li) {
       const LogData& d = data[li];
       const FlightLog& log = *d.log;
       const std::vector<IntervalVector3>& acting = acting_of[li];
       std::vector<Interval> ku(log.samples.size());
-      std::vector<LagStepCoefficients> c(log.samples.size());
       std::vector<Interval> dt(log.samples.size());
       for (std::size_t j = 0; j + 1 < log.samples.size(); ++j) {
         ku[j] = k_ * acting[j][axis];
         dt[j] = Interval(log.samples[j + 1].t) - Interval(log.samples[j].t);
-        c[j] = lag_step_coefficients(dt[j], tau_);
+      }
+      for (std::size_t q = 0; q < taus_.size(); ++q) {
+        std::vector<LagStepCoefficients> c(log.samples.size());
+        for (std::size_t j = 0; j + 1 < log.samples.size(); ++j) c[j] = lag_step_coefficients(dt[j], taus_[q]);
+        coeff_[q].push_back(std::move(c));
       }
       ku_.push_back(std::move(ku));
-      coeff_.push_back(std::move(c));
       dt_.push_back(std::move(dt));
       // The velocity histories of the window starts (lag_initial_velocity's).
       std::vector<VelocityHistory> h;
@@ -136,23 +161,48 @@ class AxisProblem {
   bool passes(const Interval& d, Use&& use, Last&& last) const {
     for (std::size_t li = 0; li < data_->size(); ++li) {
       const LogData& ld = (*data_)[li];
-      const FlightLog& log = *ld.log;
       for (std::size_t wi = 0; wi < ld.windows.size(); ++wi) {
         const Window& w = ld.windows[wi];
         if (!use(li, w)) continue;
         const std::size_t e = last(li, w);
         // Data that contradict the model's velocity bounds falsify it: the
         // monitor would fall back to the a priori box, which must not make a
-        // too small [d] pass (it would break the monotone bisection).
-        bool contradicted = false;
-        Interval v = lag_axis_velocity_enclosure(history_[li][wi], axis_, r_, k_, tau_, d, v_max_, 4, &contradicted);
-        if (contradicted) return false;
-        Interval p = Interval(log.samples[w.s].position[static_cast<int>(axis_)]).inflate(r_);
-        for (std::size_t j = w.s; j < e; ++j) {
-          lag_axis_advance(dt_[li][j], coeff_[li][j], ku_[li][j], tau_, d, p, v);
-          const double m = log.samples[j + 1].position[static_cast<int>(axis_)];
-          if (!(p.lb() <= m && m <= p.ub())) return false;
+        // too small [d] pass (it would break the monotone bisection). With
+        // parts, a refuted part is left out (the monitor's union drops it) and
+        // the window fails when every part is refuted.
+        if (taus_.size() == 1) {
+          if (!window_holds(li, wi, w, e, 0, d, nullptr)) return false;
+          continue;
         }
+        held_.assign(e - w.s, 0);
+        bool live = false;
+        for (std::size_t q = 0; q < taus_.size(); ++q) live = window_holds(li, wi, w, e, q, d, &held_) || live;
+        if (!live) return false;
+        if (std::find(held_.begin(), held_.end(), char{0}) != held_.end()) return false;
+      }
+    }
+    return true;
+  }
+
+  // Part q's tube of window w. held == nullptr: true when every comparison up to
+  // e holds (early exit). Otherwise: marks in held (indexed from w.s) the
+  // comparisons that hold and returns false only when the part is refuted.
+  bool window_holds(std::size_t li, std::size_t wi, const Window& w, std::size_t e, std::size_t q, const Interval& d,
+                    std::vector<char>* held) const {
+    const FlightLog& log = *(*data_)[li].log;
+    const Interval& tau = taus_[q];
+    bool contradicted = false;
+    Interval v = lag_axis_velocity_enclosure(history_[li][wi], axis_, r_, k_, tau, d, v_max_, 4, &contradicted);
+    if (contradicted) return false;
+    Interval p = Interval(log.samples[w.s].position[static_cast<int>(axis_)]).inflate(r_);
+    for (std::size_t j = w.s; j < e; ++j) {
+      lag_axis_advance(dt_[li][j], coeff_[q][li][j], ku_[li][j], tau, d, p, v);
+      const double m = log.samples[j + 1].position[static_cast<int>(axis_)];
+      const bool in = p.lb() <= m && m <= p.ub();
+      if (held == nullptr) {
+        if (!in) return false;
+      } else if (in) {
+        (*held)[j - w.s] = 1;
       }
     }
     return true;
@@ -193,9 +243,11 @@ class AxisProblem {
   const std::vector<LogData>* data_;
   std::size_t axis_;
   double r_, v_max_;
-  Interval k_, tau_;
+  Interval k_;
+  std::vector<Interval> taus_;  // the axis' tau parts (one: the whole interval)
   std::vector<std::vector<Interval>> ku_, dt_;
-  std::vector<std::vector<LagStepCoefficients>> coeff_;
+  std::vector<std::vector<std::vector<LagStepCoefficients>>> coeff_;  // [part][log][sample]
+  mutable std::vector<char> held_;  // passes()'s per-comparison marks (reused)
   std::vector<std::vector<VelocityHistory>> history_;
 };
 
@@ -265,7 +317,8 @@ void finish(PooledScores& out, double width_sum) {
 
 PooledScores open_loop_scores_in(const std::vector<FlightLog>& logs, const std::vector<std::size_t>& first,
                                  const std::vector<std::size_t>& last, const UncertainModel& model,
-                                 double horizon_s, std::size_t stride, double sensor_box_m, double warm_up_s) {
+                                 double horizon_s, std::size_t stride, double sensor_box_m, double warm_up_s,
+                                 std::size_t airframe_splits) {
   if (first.size() != logs.size() || last.size() != logs.size()) {
     throw SettingError("open_loop_scores_in: one sample range per log is needed");
   }
@@ -283,6 +336,7 @@ PooledScores open_loop_scores_in(const std::vector<FlightLog>& logs, const std::
     st.sensor_box_m = sensor_box_m;
     st.warm_up_s = warm_up_s;
     st.keep_steps = false;
+    st.airframe_splits = airframe_splits;
     const HorizonResult r = monitor_horizon(logs[i], scene, model, st, horizon_s);
     out = pool(r.tubes, first[i], last[i], out, &width_sum);
   }
@@ -394,7 +448,7 @@ DroneIdentification identify_drone(const std::vector<FlightLog>& logs, const Dro
     std::vector<std::vector<IntervalVector3>> acting;
     for (const FlightLog& log : logs) acting.push_back(acting_commands(log, l));
     std::vector<AxisProblem> p;
-    for (std::size_t i = 0; i < 3; ++i) p.emplace_back(data, acting, s, i, st.sensor_box_m, st.v_max);
+    for (std::size_t i = 0; i < 3; ++i) p.emplace_back(data, acting, s, i, st.sensor_box_m, st.v_max, st.airframe_splits);
     return p;
   };
   // The tightest [d] of axis i over the selected windows.
@@ -435,8 +489,8 @@ DroneIdentification identify_drone(const std::vector<FlightLog>& logs, const Dro
       first.push_back(ld.block_start[b]);
       last.push_back(ld.block_start[b + 1]);
     }
-    fold.held_out = open_loop_scores_in(logs, first, last, make_model(s, d, st),
-                                        st.horizon_s, st.stride, st.sensor_box_m, warm_up);
+    fold.held_out = open_loop_scores_in(logs, first, last, make_model(s, d, st), st.horizon_s, st.stride,
+                                        st.sensor_box_m, warm_up, st.airframe_splits);
     cv.comparisons += fold.held_out.comparisons;
     cv.intersections += fold.held_out.intersections;
     cv.inclusions += fold.held_out.inclusions;
@@ -476,7 +530,8 @@ DroneIdentification identify_drone(const std::vector<FlightLog>& logs, const Dro
   // The proof: the monitor's own open loop on every training log.
   std::vector<std::size_t> first(logs.size(), 0), last;
   for (const FlightLog& log : logs) last.push_back(log.samples.size());
-  out.training = open_loop_scores_in(logs, first, last, out.model, st.horizon_s, st.stride, st.sensor_box_m, warm_up);
+  out.training = open_loop_scores_in(logs, first, last, out.model, st.horizon_s, st.stride, st.sensor_box_m, warm_up,
+                                     st.airframe_splits);
   if (out.training.inclusions != out.training.comparisons) {
     throw ValidationError("identify: the monitor does not confirm c_sub = 1 on the training logs (" +
                           std::to_string(out.training.inclusions) + " of " +

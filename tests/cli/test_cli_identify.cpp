@@ -131,6 +131,14 @@ TEST(CliIdentify, ErrorsExitNonZeroWithAMessage) {
   EXPECT_NE(r.out.find("/nonexistent/flight.csv"), std::string::npos) << r.out;
   r = run("identify --log " + log.string());  // --out missing
   EXPECT_NE(r.status, 0);
+  // Only the drone model has an airframe to split; and 1..16 parts.
+  r = run("identify --log " + log.string() + " --model-kind affine --airframe-splits 2 --out " + model.string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.out.find("--airframe-splits"), std::string::npos) << r.out;
+  r = run("identify --log " + log.string() + " --airframe-splits 0 --out " + model.string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.out.find("airframe-splits"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(model));
 }
 
 TEST(CliIdentify, RealFlightSplitInHalves) {

@@ -98,6 +98,15 @@ struct DroneIdentifySettings {
   double margin_factor = 2.0;
   /// Seconds at each log's start used only as history (nullopt: warm_up_for(model)).
   std::optional<double> warm_up_s;
+  /// The monitor's airframe split (MonitorSettings::airframe_splits,
+  /// monitoring/airframe_split.hpp) the model is fitted and proved under: [d] is
+  /// the tightest with which every comparison lies in the union of the tubes of
+  /// tau cut into this many parts per axis, and the proof and the folds' scores
+  /// use the monitor with the same split. A tighter enclosure needs the
+  /// disturbance the flight really shows (the unsplit tube's slack, a tau that
+  /// may change every step, explains part of it), so a model meant for
+  /// `monitor --airframe-splits N` is identified with N. 1 (default): none.
+  std::size_t airframe_splits = 1;
 
   /// Throws SettingError naming the bad field.
   void validate() const;
@@ -139,9 +148,11 @@ DroneIdentification identify_drone(const std::vector<FlightLog>& logs, const Dro
 
 /// The open-loop scores of a model on the tubes of `logs` that start and end
 /// inside samples [first[i], last[i]) of log i (the monitor's windows after the
-/// warm-up), pooled: the held-out score of a fold. `first`/`last` per log.
+/// warm-up), pooled: the held-out score of a fold. `first`/`last` per log;
+/// airframe_splits as MonitorSettings'.
 PooledScores open_loop_scores_in(const std::vector<FlightLog>& logs, const std::vector<std::size_t>& first,
                                  const std::vector<std::size_t>& last, const UncertainModel& model,
-                                 double horizon_s, std::size_t stride, double sensor_box_m, double warm_up_s);
+                                 double horizon_s, std::size_t stride, double sensor_box_m, double warm_up_s,
+                                 std::size_t airframe_splits = 1);
 
 }  // namespace tubewatch
