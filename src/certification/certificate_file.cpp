@@ -76,6 +76,14 @@ void write_certificate(const std::filesystem::path& file, const FlightCertificat
   j["max_flight_s"] = settings.max_flight_s;
   j["max_branches"] = settings.max_branches;
   j["closed_loop_set"] = settings.zonotope ? "zonotope" : "box";
+  // A start taken over in flight (mission --certify's replans): the commands it
+  // depends on, so that the re-check recomputes the same tube. Absent: the
+  // hovering start (certify_flight's default).
+  if (settings.sent_before) {
+    nlohmann::json sent = nlohmann::json::array();
+    for (const SentCommand& c : *settings.sent_before) sent.push_back({{"t", c.t}, {"u", box_json(c.u)}});
+    j["sent_before"] = sent;
+  }
   j["pi"] = {{"kp", pi.kp},
              {"ki", pi.ki},
              {"saturation", pi.saturation},
@@ -139,6 +147,21 @@ CertificateInputs read_certificate(const std::filesystem::path& file) {
     r.fail("closed_loop_set", "not \"box\" or \"zonotope\"");
   }
   c.settings.zonotope = set.get<std::string>() == "zonotope";
+  if (j.contains("sent_before")) {
+    const nlohmann::json& sent = j["sent_before"];
+    if (!sent.is_array()) r.fail("sent_before", "not an array of {t, u}");
+    std::vector<SentCommand> commands;
+    for (std::size_t k = 0; k < sent.size(); ++k) {
+      const std::string f = "sent_before[" + std::to_string(k) + "]";
+      SentCommand cmd;
+      cmd.t = r.number(r.at(sent[k], "t", f + "."), f + ".t");
+      if (cmd.t > c.settings.start_time_s) r.fail(f + ".t", "after the flight's start_time_s");
+      if (!commands.empty() && cmd.t < commands.back().t) r.fail(f + ".t", "before the previous command's time");
+      cmd.u = r.box(r.at(sent[k], "u", f + "."), f + ".u");
+      commands.push_back(cmd);
+    }
+    c.settings.sent_before = std::move(commands);
+  }
   const nlohmann::json& pi = r.at(j, "pi", "");
   c.pi.kp = r.number(r.at(pi, "kp", "pi."), "pi.kp");
   c.pi.ki = r.number(r.at(pi, "ki", "pi."), "pi.ki");

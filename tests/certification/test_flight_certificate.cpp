@@ -145,6 +145,53 @@ TEST(CertificateFile, RoundTripsAndTheRecheckConfirmsIt) {
   std::filesystem::remove(file);
 }
 
+// A start taken over in flight (mission --certify's replan): the file keeps the
+// commands sent before it, and the re-check recomputes the very tube from them.
+TEST(CertificateFile, AStartTakenOverInFlightKeepsItsCommandsAndRechecks) {
+  const UncertainModel m = airframe_at_midpoints();
+  const PiSettings pi = controller();
+  CertificateSettings s = zonotope_settings();
+  s.start_time_s = 5.0;
+  s.start_velocity = IntervalVector3{Interval(0.05, 0.12), Interval(-0.02, 0.02), Interval(-0.02, 0.02)};
+  // The last half second: the controller steered along +x and a little +y.
+  std::vector<SentCommand> sent;
+  for (int k = 0; k <= 50; ++k) {
+    sent.push_back({4.5 + 0.01 * k, {Interval(0.3, 0.31), Interval(0.05), Interval(0.0)}});
+  }
+  s.sent_before = sent;
+  const FlightCertificate c = certify_flight(hall(), m, pi, kPath, s);
+  ASSERT_TRUE(c.certified) << c.reason;
+  const auto file = temp_file("certificate-in-flight.json");
+  write_certificate(file, c, pi, s, m.name, "test:hall");
+  const CertificateInputs in = read_certificate(file);
+  ASSERT_TRUE(in.settings.sent_before.has_value());
+  ASSERT_EQ(in.settings.sent_before->size(), sent.size());
+  EXPECT_EQ(in.settings.sent_before->back().t, sent.back().t);
+  EXPECT_EQ(in.settings.sent_before->front().u[0].ub(), 0.31);
+  EXPECT_EQ(in.settings.start_time_s, 5.0);
+  const CertificateCheck ok = recheck_certificate(in, hall(), m);
+  EXPECT_TRUE(ok.confirmed) << ok.reason;
+  ASSERT_EQ(ok.recomputed.steps.size(), c.steps.size());
+  for (std::size_t k = 0; k < c.steps.size(); ++k) {
+    for (std::size_t a = 0; a < 3; ++a) {
+      EXPECT_EQ(ok.recomputed.steps[k].over[a].lb(), c.steps[k].over[a].lb()) << k;
+      EXPECT_EQ(ok.recomputed.steps[k].over[a].ub(), c.steps[k].over[a].ub()) << k;
+    }
+  }
+  // The commands matter: without them (a hovering start) the tube is another one.
+  CertificateInputs hovering = in;
+  hovering.settings.sent_before.reset();
+  const CertificateCheck other = recheck_certificate(hovering, hall(), m);
+  bool differs = other.recomputed.steps.size() != c.steps.size();
+  for (std::size_t k = 0; !differs && k < c.steps.size(); ++k) {
+    for (std::size_t a = 0; a < 3; ++a) {
+      differs = differs || other.recomputed.steps[k].over[a].ub() != c.steps[k].over[a].ub();
+    }
+  }
+  EXPECT_TRUE(differs);
+  std::filesystem::remove(file);
+}
+
 TEST(CertificateFile, MalformedFilesAreClearErrors) {
   const auto file = temp_file("bad-certificate.json");
   auto expect_error = [&](const std::string& content, const std::string& field) {
@@ -165,6 +212,26 @@ TEST(CertificateFile, MalformedFilesAreClearErrors) {
   expect_error(R"({"format": "other"})", "format");
   expect_error(R"({"format": "tubewatch-certificate-1", "certified": true})", "path");
   expect_error(R"({"format": "tubewatch-certificate-1", "certified": true, "path": [[0,0,1],[1,0,"x"]]})", "path[1]");
+  // The commands sent before a start in flight: in time order, none after the start.
+  {
+    const UncertainModel m = airframe_at_midpoints();
+    CertificateSettings st = zonotope_settings();
+    st.start_time_s = 1.0;
+    st.sent_before = std::vector<SentCommand>{{0.9, {Interval(0.0), Interval(0.0), Interval(0.0)}}};
+    const FlightCertificate c = certify_flight(hall(), m, controller(), kPath, st);
+    write_certificate(file, c, controller(), st, m.name, "test:hall");
+    std::ifstream in(file);
+    const std::string good((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string key = "\"t\": 0.9";
+    ASSERT_NE(good.find(key), std::string::npos) << good.substr(0, 400);
+    std::string late = good;
+    late.replace(late.find(key), key.size(), "\"t\": 1.5");
+    expect_error(late, "sent_before[0].t");
+    std::string bad_u = good;
+    const std::string u = "\"u\": [";
+    bad_u.replace(bad_u.find(u), u.size(), "\"u\": 3, \"v\": [");
+    expect_error(bad_u, "sent_before[0].u");
+  }
   std::filesystem::remove(file);
 }
 

@@ -1,8 +1,9 @@
 #pragma once
 // The certificate file (JSON, format "tubewatch-certificate-1"): what a flight's
 // certificate claims (certified, reason, flight time, clearance), what it was
-// computed from (path, start set, sensor box, PI settings, limits, the model's
-// name and the scene's source) and the tube itself (one box per control period).
+// computed from (path, start set, sensor box, PI settings, limits, the commands
+// sent before a start taken over in flight, the model's name and the scene's
+// source) and the tube itself (one box per control period).
 // Doubles are written with the shortest representation that reads back to the
 // same double (nlohmann-json), so a reader gets the very boxes.
 //
@@ -34,7 +35,8 @@ void write_certificate(const std::filesystem::path& file, const FlightCertificat
 
 /// Reads a certificate file. Throws InputError naming the file and the field on
 /// a malformed file (not JSON, a wrong format tag, a missing or non-finite number,
-/// a box whose lower bound exceeds its upper bound).
+/// a box whose lower bound exceeds its upper bound, a command sent before
+/// another it follows or after the flight's start).
 CertificateInputs read_certificate(const std::filesystem::path& file);
 
 struct CertificateCheck {
