@@ -11,7 +11,8 @@
 #   fuzz_path_csv     path CSV          read_path_csv        io/path_csv.hpp
 #   fuzz_tello_state  Tello state text  parse_tello_state    tello/tello_state.hpp
 #   fuzz_ulog         PX4 ULog          parse_ulog, px4_flight_log  io/ulog.hpp, io/px4_flight_log.hpp
-set(tw_fuzz_targets scene model mission flight_log path_csv tello_state ulog)
+#   fuzz_certificate  certificate JSON  parse_certificate    certification/certificate_file.hpp
+set(tw_fuzz_targets scene model mission flight_log path_csv tello_state ulog certificate)
 set(tw_fuzz_libs_scene tubewatch_scene)
 set(tw_fuzz_libs_model tubewatch_io tubewatch_models)   # UncertainModel::validate
 set(tw_fuzz_libs_mission tubewatch_mission)
@@ -19,11 +20,12 @@ set(tw_fuzz_libs_flight_log tubewatch_io)
 set(tw_fuzz_libs_path_csv tubewatch_io)
 set(tw_fuzz_libs_tello_state tubewatch_tello)
 set(tw_fuzz_libs_ulog tubewatch_io)
+set(tw_fuzz_libs_certificate tubewatch_certification)
 if(TUBEWATCH_ROS)
   #   fuzz_rosbag     ROS 1 bag         read_flight_bag      ros/include/tubewatch_ros/flight_bag.hpp
   # (scripts/fuzz.sh --ros). Its findings are fixed (fuzz/fuzz_rosbag.cpp says
-  # which). No 10^7 long job: rosbag's API reads files only, so each input is a
-  # file written and a bag opened, about 300 executions a second (10^7: 9 hours).
+  # which). rosbag's API reads files only, so each input is a file written and a
+  # bag opened: about 1,000 executions a second, so its long job takes ~3 hours.
   list(APPEND tw_fuzz_targets rosbag)
   set(tw_fuzz_libs_rosbag tubewatch_ros_bag)
 endif()
@@ -35,9 +37,6 @@ foreach(t IN LISTS tw_fuzz_targets)
   set_target_properties(fuzz_${t} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
   # The long job (issue 13: 10^7 executions per target), label `long`:
   #   ctest --test-dir build-fuzz -L long --output-on-failure
-  if(t STREQUAL "rosbag")
-    continue()
-  endif()
   add_test(NAME fuzz_long_${t}
            COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh --build-dir ${CMAKE_BINARY_DIR} --no-build --jobs 1
                    --runs 10000000 --targets ${t}

@@ -10,7 +10,7 @@
 # Other options:
 #   --jobs N         targets run at the same time (default 2: the 2-core CI machine)
 #   --targets a,b    only these (names without fuzz_: scene,model,mission,flight_log,
-#                    path_csv,tello_state, and rosbag)
+#                    path_csv,tello_state,ulog,certificate, and rosbag)
 #   --ros            also the rosbag reader (fuzz_rosbag; builds with TUBEWATCH_ROS)
 #   --max-len N      largest input in bytes (default 4096; 16384 for rosbag, whose
 #                    bag header record alone is 4096 bytes)
@@ -33,7 +33,7 @@ ros=0
 build_dir=build-fuzz
 build_jobs=1
 build=1
-all_targets=(scene model mission flight_log path_csv tello_state ulog)
+all_targets=(scene model mission flight_log path_csv tello_state ulog certificate)
 targets=("${all_targets[@]}")
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -142,6 +142,27 @@ seed_dirs() {  # the read-only seed folders of target $1, one a line
         /usr/bin/python3 fuzz/make_ulog_seeds.py "$s" "$shared"/px4-ulog/*.ulg >&2 ||
           echo "fuzz: could not write the ULog seeds; fuzzing ulog from nothing" >&2
       fi
+      ;;
+    certificate)
+      # A short certificate as plan --certify writes it (three periods of its
+      # tube), and the same for a start taken over in flight (sent_before).
+      local head='{"format": "tubewatch-certificate-1", "certified": true, "model": "narrow", "scene": "u2is",
+ "path": [[-0.8, 0.8, 1.0], [-0.2, 0.6, 1.1], [-0.917, -0.92, 1.0]],
+ "start_box": [[-0.802, -0.798], [0.798, 0.802], [0.998, 1.002]],
+ "start_velocity": [[-0.05, 0.05], [-0.05, 0.05], [-0.05, 0.05]],
+ "sensor_box_m": 0.002, "start_time_s": 0.0, "max_flight_s": 60.0, "max_branches": 64,
+ "closed_loop_set": "zonotope",'
+      local tail='
+ "pi": {"kp": 1.8, "ki": 0.0, "saturation": 0.8, "rate_hz": 95.0, "reach_margin": 0.2,
+        "final_margin": 0.18, "intermediate_spacing": 0.25},
+ "flight_time_s": 13.66, "clearance_m": 0.176, "max_branches_seen": 3,
+ "steps": [{"t": [0.0, 0.0105], "box": [[-0.803, -0.797], [0.797, 0.803], [0.997, 1.003]], "branches": 1},
+           {"t": [0.0105, 0.021], "box": [[-0.804, -0.796], [0.796, 0.804], [0.996, 1.004]], "branches": 1},
+           {"t": [0.021, 0.0315], "box": [[-0.805, -0.795], [0.795, 0.805], [0.995, 1.005]], "branches": 2}]}'
+      printf '%s%s\n' "$head" "$tail" >"$s/hover.json"
+      printf '%s\n "sent_before": [{"t": -0.3, "u": [[0.1, 0.1], [0.0, 0.0], [0.0, 0.0]]}, {"t": 0.0, "u": [[0.2, 0.21], [-0.01, 0.0], [0.0, 0.0]]}],%s\n' \
+        "$head" "$tail" >"$s/in-flight.json"
+      printf '{"format": "tubewatch-certificate-1", "certified": false, "reason": "collision possible"}\n' >"$s/refused.json"
       ;;
     rosbag)
       # Small bags of the authors' first rows, written by rosbag's Python API.

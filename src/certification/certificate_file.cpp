@@ -4,6 +4,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string_view>
 
 #include "tubewatch/core/atomic_file.hpp"
 #include "tubewatch/core/error.hpp"
@@ -103,16 +104,27 @@ void write_certificate(const std::filesystem::path& file, const FlightCertificat
 }
 
 CertificateInputs read_certificate(const std::filesystem::path& file) {
-  const Reader r(file.string());
-  std::ifstream in(file);
-  if (!in) r.fail("", "cannot open the certificate file");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError({file.string(), 0, ""}, "cannot open the certificate file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_certificate(text.str(), file.string());
+}
+
+CertificateInputs parse_certificate(std::string_view text, const std::string& source) {
+  const Reader r(source);
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(in);
+    j = nlohmann::json::parse(text.begin(), text.end());
   } catch (const nlohmann::json::parse_error& e) {
     std::ostringstream o;
     o << "not JSON (byte " << e.byte << ")";
     r.fail("", o.str());
+  } catch (const nlohmann::json::out_of_range&) {
+    // A number beyond double's range ("1e999"): nlohmann-json's parser throws
+    // out_of_range (406), not parse_error, for it (found by fuzz_certificate; the
+    // input is kept in tests/certification/fuzz_regressions/).
+    r.fail("", "a number out of the range of a double");
   }
   if (!j.is_object()) r.fail("", "not a JSON object");
   const nlohmann::json& format = r.at(j, "format", "");

@@ -212,6 +212,19 @@ TEST(CertificateFile, MalformedFilesAreClearErrors) {
   expect_error(R"({"format": "other"})", "format");
   expect_error(R"({"format": "tubewatch-certificate-1", "certified": true})", "path");
   expect_error(R"({"format": "tubewatch-certificate-1", "certified": true, "path": [[0,0,1],[1,0,"x"]]})", "path[1]");
+  // fuzz_certificate's finding: a number beyond double's range made nlohmann-json
+  // throw out_of_range, which escaped as an uncaught exception.
+  {
+    const std::filesystem::path kept =
+        std::filesystem::path(TUBEWATCH_SOURCE_DIR) / "tests/certification/fuzz_regressions/certificate-number-overflow.json";
+    try {
+      read_certificate(kept);
+      ADD_FAILURE() << "accepted " << kept;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("out of the range of a double"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("certificate-number-overflow.json"), std::string::npos) << e.what();
+    }
+  }
   // The commands sent before a start in flight: in time order, none after the start.
   {
     const UncertainModel m = airframe_at_midpoints();

@@ -13,6 +13,7 @@
 // every recomputed box inside the file's box of the same period.
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 #include "tubewatch/certification/flight_certificate.hpp"
 
@@ -38,6 +39,8 @@ void write_certificate(const std::filesystem::path& file, const FlightCertificat
 /// a box whose lower bound exceeds its upper bound, a command sent before
 /// another it follows or after the flight's start).
 CertificateInputs read_certificate(const std::filesystem::path& file);
+/// The same from the file's text; `source` names it in the errors.
+CertificateInputs parse_certificate(std::string_view text, const std::string& source);
 
 struct CertificateCheck {
   bool confirmed = false;  ///< the file claims certified, and the recomputation agrees
