@@ -14,6 +14,18 @@ target_compile_definitions(tubewatch_test_support INTERFACE
   TUBEWATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   TUBEWATCH_BINARY_DIR="${CMAKE_BINARY_DIR}")
 
+# The tests' precompiled header: GoogleTest's and the standard headers every test
+# program includes, parsed once instead of in each of the ~120 programs (about 1 s
+# of each one's compile: the sanitizer build of .ci/run compiles them all). Every
+# test program has the same flags and definitions, so it can reuse this one
+# (REUSE_FROM). The tests still include what they use; the header only saves time.
+add_executable(tubewatch_test_pch support/precompiled.cpp)  # an executable: the same -fPIE as the tests
+target_link_libraries(tubewatch_test_pch PRIVATE tubewatch tubewatch_test_support GTest::gtest_main)
+target_compile_definitions(tubewatch_test_pch PRIVATE TUBEWATCH_CLI="$<TARGET_FILE:tubewatch_cli>")
+target_precompile_headers(tubewatch_test_pch PRIVATE
+  <gtest/gtest.h> <algorithm> <array> <cmath> <cstddef> <cstdint> <filesystem> <fstream> <functional>
+  <map> <memory> <optional> <random> <set> <sstream> <string> <string_view> <utility> <vector>)
+
 find_library(MPFI_LIB mpfi)
 find_library(MPFR_LIB mpfr)
 find_library(GMP_LIB gmp)
@@ -34,6 +46,7 @@ foreach(layer IN LISTS layers)
       add_dependencies(${tname} tubewatch_cli)
     endif()
     target_compile_definitions(${tname} PRIVATE TUBEWATCH_CLI="$<TARGET_FILE:tubewatch_cli>")
+    target_precompile_headers(${tname} REUSE_FROM tubewatch_test_pch)
     # Suites or cases whose name contains "Long" are the long runs (10^5..10^6 random
     # cases): one ctest entry per program with the label `long`, excluded by
     # scripts/test.sh; run them by hand with `ctest --test-dir build -L long`.
