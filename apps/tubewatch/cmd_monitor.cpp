@@ -339,6 +339,13 @@ void run_monitor(const MonitorOptions& o) {
   if (o.sampled_flights > 0 && st.mode != MonitorMode::kClosedLoop) {
     throw SettingError("--sampled-flights: closed loop only (--mode closed-loop)");
   }
+  if (o.sampled_flights > 0 && o.airframe_splits > 1) {
+    // The flights are drawn from the whole model's start set; a united tube holds
+    // each sub-model's flights from its own (monitoring/airframe_split.hpp), so
+    // the check would count flights no measurement allows as escapes.
+    throw SettingError("--sampled-flights: not with --airframe-splits (the flights would start from the whole "
+                       "model's velocity box, the united tube from each part's)");
+  }
   // The figures need every step's boxes; so does the sampled flights' check.
   st.keep_steps = !o.report.empty() || o.sampled_flights > 0;
 

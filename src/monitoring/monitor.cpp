@@ -189,10 +189,6 @@ MonitoredTube open_loop_tube(const FlightLog& log, const ObstacleSets& obstacles
   return tube;
 }
 
-}  // namespace
-
-namespace {
-
 /// The horizon's scores and verdicts from its tubes.
 void summarise(HorizonResult& r) {
   r.scores = score(r.tubes);
@@ -208,7 +204,6 @@ void summarise(HorizonResult& r) {
     r.may_leave_arena = r.may_leave_arena || t.may_leave_arena;
   }
 }
-
 
 }  // namespace
 

@@ -144,6 +144,11 @@ TEST(CliMonitor, ErrorsExitNonZeroAndNameTheProblem) {
   r = run_cli("monitor --log '" + log.string() + "' --model sim-drone --airframe-splits 17");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("airframe-splits"), std::string::npos) << r.err;
+  r = run_cli("monitor --log '" + log.string() +
+              "' --model sim-drone --mode closed-loop --airframe-splits 2 --sampled-flights 4");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--sampled-flights"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
 }
 
 }  // namespace
