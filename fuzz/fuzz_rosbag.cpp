@@ -13,7 +13,10 @@
 // deserializer's StreamOverrunException (a message shorter than its type) escaped
 // as an uncaught exception. read_bag_records now checks every length and position
 // first (tubewatch_ros/bag_structure.hpp) and turns every ros::Exception into an
-// InputError naming the topic and the message.
+// InputError naming the topic and the message. The 10^7 run of 2026-12-22 found
+// (both of its workers, after 2.3 and 2.5 million inputs) an index entry time past
+// 2^32 s, for which rostime throws a std::runtime_error that is no ros::Exception;
+// that too is an InputError now.
 //
 // Speed: each rosbag::Bag owns a pluginlib loader, and opening a bag creates its
 // encryptor plugin, so every input dlopen()ed librosbag_default_encryption_plugins

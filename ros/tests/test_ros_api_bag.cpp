@@ -270,6 +270,19 @@ TEST(RosBagApi, LengthsPastTheFileAreRefusedBeforeRosbagReadsThem) {
   const std::string bz2 = std::string(TUBEWATCH_ROS_TEST_DIR) + "/fuzz_regressions/rosbag-asan-bz2-chunk-record-header.bag";
   EXPECT_EQ(structure_error(bz2), "byte 6408: index offset 4400 is not a record of its chunk");
   EXPECT_THROW(read_bag_records(bz2, BagTopics{}), InputError);
+  // The fifth and sixth (the 10^7 run of 2026-12-22, both workers): an index
+  // entry whose time is past 2^32 s; rostime throws a std::runtime_error that is no
+  // ros::Exception, and it escaped.
+  for (const char* name : {"rosbag-crash-index-time-out-of-range.bag", "rosbag-crash-index-time-out-of-range-2.bag"}) {
+    const std::string time = std::string(TUBEWATCH_ROS_TEST_DIR) + "/fuzz_regressions/" + name;
+    EXPECT_EQ(structure_error(time), "") << name;  // its lengths hold
+    try {
+      read_bag_records(time, BagTopics{});
+      ADD_FAILURE() << name << ": no throw";
+    } catch (const InputError& e) {
+      EXPECT_NE(e.message().find("dual 32-bit range"), std::string::npos) << e.message();
+    }
+  }
   // Every input the fuzzer found (fuzz/fuzz_rosbag.cpp), these and any later one:
   // an InputError, nothing else.
   std::size_t kept = 0;
@@ -277,7 +290,7 @@ TEST(RosBagApi, LengthsPastTheFileAreRefusedBeforeRosbagReadsThem) {
     ++kept;
     EXPECT_THROW(read_bag_records(e.path().string(), BagTopics{}), InputError) << e.path();
   }
-  EXPECT_GE(kept, 5u);
+  EXPECT_GE(kept, 7u);
 
   const std::string text = temp_bag("text.bag");
   write_bytes(text, "x,y,z\n1,2,3\n");
