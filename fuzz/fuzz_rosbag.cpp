@@ -16,7 +16,10 @@
 // InputError naming the topic and the message. The 10^7 run of 2026-12-22 found
 // (both of its workers, after 2.3 and 2.5 million inputs) an index entry time past
 // 2^32 s, for which rostime throws a std::runtime_error that is no ros::Exception;
-// that too is an InputError now.
+// that too is an InputError now. Then, after about a million more inputs each, both
+// workers found an index data record for a connection id that the index section
+// never defines (rosbag dereferenced the missing connection: a SEGV); the
+// structure check refuses it now (bag_structure.hpp).
 //
 // Speed: each rosbag::Bag owns a pluginlib loader, and opening a bag creates its
 // encryptor plugin, so every input dlopen()ed librosbag_default_encryption_plugins

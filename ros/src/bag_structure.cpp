@@ -69,6 +69,24 @@ class Walker {
         fail(at, "chunk_pos " + std::to_string(pos) + " is not where a chunk record starts");
       }
     }
+    // rosbag's connections are the conn_count records it reads from index_pos on
+    // (Bag::startReadingVersion200). An index data record for any other
+    // connection id made it dereference a connection it never read: a null
+    // pointer in readConnectionIndexRecord200 (its "invalid time" message, found
+    // by the 10^7 fuzz_rosbag run of 2026-12-22), and in the views after it.
+    std::set<std::uint64_t> defined;
+    if (index_pos_ != 0) {
+      std::uint64_t left = conn_count_;
+      for (auto r = record_starts_.find(index_pos_); r != record_starts_.end() && left > 0; ++r, --left) {
+        const auto c = connection_ids_.find(r->first);
+        if (c != connection_ids_.end()) defined.insert(c->second);
+      }
+    }
+    for (const auto& [at, id] : index_connections_) {
+      if (defined.count(id) == 0) {
+        fail(at, "index data for connection " + std::to_string(id) + ", which the bag's index section does not define");
+      }
+    }
   }
 
  private:
@@ -128,7 +146,11 @@ class Walker {
       if (code == 0x04 && top) check_index(at, fields, data_at, data_len);
       // A connection record's data is a connection header, fields like a
       // record header's (ros::Header::parse reads them).
-      if (code == 0x07) read_header(data_at, data_len);
+      if (code == 0x07) {
+        read_header(data_at, data_len);
+        const auto conn = fields.find("conn");
+        if (top && conn != fields.end() && conn->second.size() == 4) connection_ids_[at] = le(conn->second);
+      }
       if (code == 0x06 && top) {
         const auto cp = fields.find("chunk_pos");
         if (cp == fields.end() || cp->second.size() != 8) fail(at, "a chunk info record without an 8-byte chunk_pos");
@@ -171,6 +193,8 @@ class Walker {
     }
     index_pos_ = index_pos;
     index_pos_at_ = at;
+    const auto cc = f.find("conn_count");
+    if (cc != f.end() && cc->second.size() == 4) conn_count_ = le(cc->second);
   }
 
   // An index data record (version 1: count entries of a time and an offset into
@@ -183,6 +207,9 @@ class Walker {
         count->second.size() != 4) {
       fail(at, "an index data record without version 1 or a 4-byte count");
     }
+    const auto conn = f.find("conn");
+    if (conn == f.end() || conn->second.size() != 4) fail(at, "an index data record without a 4-byte conn");
+    index_connections_.emplace_back(at, le(conn->second));
     const std::uint64_t n = le(count->second);
     if (n * 12 != data_len) fail(at, "index data of " + std::to_string(n) + " entries in " + std::to_string(data_len) + " bytes");
     if (!chunk_.seen) fail(at, "index data before any chunk");
@@ -300,7 +327,9 @@ class Walker {
   Bytes src_;
   std::uint64_t size_ = 0;
   std::map<std::uint64_t, int> record_starts_;  // top-level records: offset -> op
-  std::uint64_t index_pos_ = 0, index_pos_at_ = 0;
+  std::uint64_t index_pos_ = 0, index_pos_at_ = 0, conn_count_ = 0;
+  std::map<std::uint64_t, std::uint64_t> connection_ids_;                  // top-level connection record -> its id
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> index_connections_;  // (index data record, its conn)
   std::vector<std::pair<std::uint64_t, std::uint64_t>> chunk_positions_;  // (chunk info record, chunk_pos)
   Chunk chunk_;
 };

@@ -283,6 +283,17 @@ TEST(RosBagApi, LengthsPastTheFileAreRefusedBeforeRosbagReadsThem) {
       EXPECT_NE(e.message().find("dual 32-bit range"), std::string::npos) << e.message();
     }
   }
+  // The seventh and eighth (after the fix above, both workers again, after 0.99
+  // and 1.04 million inputs): an index data record for a connection id the index
+  // section never defines; rosbag logged the invalid time with that connection's
+  // topic through a null pointer (SEGV in readConnectionIndexRecord200).
+  for (const char* name :
+       {"rosbag-segv-index-for-an-undefined-connection.bag", "rosbag-segv-index-for-an-undefined-connection-2.bag"}) {
+    const std::string undefined = std::string(TUBEWATCH_ROS_TEST_DIR) + "/fuzz_regressions/" + name;
+    EXPECT_NE(structure_error(undefined).find("which the bag's index section does not define"), std::string::npos)
+        << name << ": " << structure_error(undefined);
+    EXPECT_THROW(read_bag_records(undefined, BagTopics{}), InputError) << name;
+  }
   // Every input the fuzzer found (fuzz/fuzz_rosbag.cpp), these and any later one:
   // an InputError, nothing else.
   std::size_t kept = 0;
@@ -290,7 +301,7 @@ TEST(RosBagApi, LengthsPastTheFileAreRefusedBeforeRosbagReadsThem) {
     ++kept;
     EXPECT_THROW(read_bag_records(e.path().string(), BagTopics{}), InputError) << e.path();
   }
-  EXPECT_GE(kept, 7u);
+  EXPECT_GE(kept, 9u);
 
   const std::string text = temp_bag("text.bag");
   write_bytes(text, "x,y,z\n1,2,3\n");

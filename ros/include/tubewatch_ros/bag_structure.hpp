@@ -19,7 +19,9 @@
 // and reads a record there: the bag header's index_pos and each chunk info's
 // chunk_pos must be where a record starts (a chunk for chunk_pos), and each index
 // data entry's offset where a record of its chunk starts (compressed: of its
-// decompressed bytes).
+// decompressed bytes). rosbag's connections are the bag header's conn_count
+// connection records from index_pos on; each index data record's conn must be one
+// of them (rosbag dereferenced the connection of any other id: a null pointer).
 //
 // What it does not prove: that the records mean anything (rosbag still parses
 // them, and its exceptions become InputErrors in read_bag_records). A compressed
