@@ -111,13 +111,12 @@ BagFlightRecords read_bag_records(const std::string& path, const BagTopics& tp) 
   rosbag::Bag bag;
   try {
     bag.open(path, rosbag::bagmode::Read);
-  } catch (const ros::Exception& e) {  // rosbag's BagException and the deserializer's
-    throw InputError({path, 0, ""}, std::string("cannot read the bag: ") + e.what());
   } catch (const std::runtime_error& e) {
-    // rostime's range check throws a plain std::runtime_error, not a
-    // ros::Exception: an index entry's time past 2^32 s ("Time is out of dual
-    // 32-bit range", ros::normalizeSecNSec under Bag::open). Found by the long
-    // fuzz_rosbag run of 2026-12-22; the inputs are kept in tests/fuzz_regressions.
+    // rosbag's BagException (a ros::Exception, itself a std::runtime_error), and
+    // rostime's range check, a plain std::runtime_error: an index entry's time past
+    // 2^32 s ("Time is out of dual 32-bit range", ros::normalizeSecNSec under
+    // Bag::open; the long fuzz_rosbag run of 2026-12-22, inputs kept in
+    // tests/fuzz_regressions).
     throw InputError({path, 0, ""}, std::string("cannot read the bag: ") + e.what());
   }
   // The message being read when rosbag or the deserializer throws (its topic and
@@ -199,14 +198,12 @@ BagFlightRecords read_bag_records(const std::string& path, const BagTopics& tp) 
         rec.time_origin_s = static_cast<std::int64_t>(msg->data.sec);
       }
     }
-  } catch (const ros::Exception& e) {
-    // StreamOverrunException (a message shorter than its type) and BagException
-    // (a record rosbag cannot parse) both derive from ros::Exception.
-    throw InputError({path, at_index, at_topic}, std::string("cannot read the bag: ") + e.what());
   } catch (const Error&) {
     throw;  // ours (bad() above): already an InputError naming the message
   } catch (const std::runtime_error& e) {
-    // rostime's range check (see the open above), from a message's time.
+    // StreamOverrunException (a message shorter than its type) and BagException
+    // (a record rosbag cannot parse), both ros::Exceptions, and rostime's range
+    // check (see the open above), from a message's time.
     throw InputError({path, at_index, at_topic}, std::string("cannot read the bag: ") + e.what());
   }
   bag.close();

@@ -105,8 +105,8 @@ struct LogData {
 class AxisProblem {
  public:
   /// acting[i]: the acting commands of log i under the structure's latency and heading.
-  /// tau_parts: the axis' [tau] cut into this many parts (split_airframe's
-  /// cuts), the tube the union of theirs (monitoring/airframe_split.hpp). In open
+  /// tau_parts: the axis' [tau] cut into this many parts (split_interval, the
+  /// cuts of split_airframe), the tube the union of theirs (monitoring/airframe_split.hpp). In open
   /// loop an axis' tube depends only on that axis' tau (the acting commands are
   /// the log's), so the monitor's union over the parts^3 sub-models is, axis by
   /// axis, the union over this axis' parts: a measurement lies in the union of
@@ -114,20 +114,7 @@ class AxisProblem {
   /// a sub-model is refuted exactly when one of its axes' parts is.
   AxisProblem(const std::vector<LogData>& data, const std::vector<std::vector<IntervalVector3>>& acting_of,
               const Structure& s, std::size_t axis, double r, double v_max, std::size_t tau_parts)
-      : data_(&data), axis_(axis), r_(r), v_max_(v_max), k_(s.k[axis]) {
-    UncertainModel whole;
-    LagVelocityModel wl;
-    wl.tau = s.tau;
-    wl.k = s.k;
-    whole.dynamics = wl;
-    whole.variation = ParameterVariation::kConstant;
-    for (const UncertainModel& m : split_airframe(whole, tau_parts)) {
-      const Interval t = m.lag().tau[axis];
-      if (std::find_if(taus_.begin(), taus_.end(), [&](const Interval& x) { return x.lb() == t.lb() && x.ub() == t.ub(); }) ==
-          taus_.end()) {
-        taus_.push_back(t);
-      }
-    }
+      : data_(&data), axis_(axis), r_(r), v_max_(v_max), k_(s.k[axis]), taus_(split_interval(s.tau[axis], tau_parts)) {
     coeff_.resize(taus_.size());
     for (std::size_t li = 0; li < data.size(); ++li) {
       const LogData& d = data[li];

@@ -10,25 +10,28 @@ namespace tubewatch {
 
 namespace {
 
-/// Part i of `parts` of x. The inner cut points are round-to-nearest values of
-/// lb + (ub - lb) i / parts: any double between the bounds will do, since both
-/// neighbours use the same one, so the parts cover [lb, ub] exactly (the file
-/// comment's soundness needs nothing else).
-Interval part_of(const Interval& x, std::size_t i, std::size_t parts) {
+[[noreturn]] void mismatch(const std::string& what) {
+  throw ValidationError("airframe split: the sub-models' tubes do not match (" + what + ")");
+}
+
+}  // namespace
+
+// The inner cut points are round-to-nearest values of lb + (ub - lb) j / parts:
+// any double between the bounds will do, since both neighbours use the same one,
+// so the parts cover [lb, ub] exactly (the file comment's soundness needs nothing
+// else).
+std::vector<Interval> split_interval(const Interval& x, std::size_t parts) {
   const auto cut = [&](std::size_t j) {
     if (j == 0) return x.lb();
     if (j == parts) return x.ub();
     const double c = x.lb() + (x.ub() - x.lb()) * static_cast<double>(j) / static_cast<double>(parts);
     return std::clamp(c, x.lb(), x.ub());
   };
-  return Interval(cut(i), cut(i + 1));
+  std::vector<Interval> out;
+  out.reserve(parts);
+  for (std::size_t i = 0; i < parts; ++i) out.emplace_back(cut(i), cut(i + 1));
+  return out;
 }
-
-[[noreturn]] void mismatch(const std::string& what) {
-  throw ValidationError("airframe split: the sub-models' tubes do not match (" + what + ")");
-}
-
-}  // namespace
 
 std::vector<UncertainModel> split_airframe(const UncertainModel& model, std::size_t parts) {
   if (parts == 0 || parts > 16) throw SettingError("airframe-splits: must be between 1 and 16");
@@ -38,6 +41,8 @@ std::vector<UncertainModel> split_airframe(const UncertainModel& model, std::siz
     throw SettingError("airframe-splits: needs constant parameters (a per-sample tau may cross parts)");
   }
   const LagVelocityModel& lag = model.lag();
+  const std::vector<Interval> tx = split_interval(lag.tau[0], parts), ty = split_interval(lag.tau[1], parts),
+                              tz = split_interval(lag.tau[2], parts);
   std::vector<UncertainModel> out;
   out.reserve(parts * parts * parts);
   for (std::size_t iz = 0; iz < parts; ++iz) {
@@ -45,9 +50,9 @@ std::vector<UncertainModel> split_airframe(const UncertainModel& model, std::siz
       for (std::size_t ix = 0; ix < parts; ++ix) {
         UncertainModel m = model;
         LagVelocityModel& l = std::get<LagVelocityModel>(m.dynamics);
-        l.tau[0] = part_of(lag.tau[0], ix, parts);
-        l.tau[1] = part_of(lag.tau[1], iy, parts);
-        l.tau[2] = part_of(lag.tau[2], iz, parts);
+        l.tau[0] = tx[ix];
+        l.tau[1] = ty[iy];
+        l.tau[2] = tz[iz];
         out.push_back(std::move(m));
       }
     }

@@ -57,6 +57,10 @@
 
 namespace tubewatch {
 
+/// x cut into `parts` (>= 1) consecutive intervals: the first starts at x.lb(), the
+/// last ends at x.ub(), each ends where the next starts (an exact cover of x).
+std::vector<Interval> split_interval(const Interval& x, std::size_t parts);
+
 /// The sub-models of a lag model with constant parameters whose tau intervals are
 /// cut into `parts` equal parts per axis (parts^3 models, x fastest): exact end
 /// points (a part's bounds are doubles; consecutive parts share one, the outer ones
