@@ -619,19 +619,29 @@ PositionBox ZonotopeClosedLoop::tick(Branch& b, const Interval& dt, const std::v
     const double th_lo = std::max(0.0, ((Interval(t_lo_[sm]) + Interval(l.latency.lb())) - Interval(now_hi_)).lb());
     const double th_hi = std::min(dt_pos.ub(), ((Interval(t_hi_[sm]) + Interval(l.latency.ub())) - Interval(now_lo_)).ub());
     for (std::size_t i = 0; i < 3; ++i) {
-      const Interval tau(tau0_[i]);
-      auto lam_v = [&](double th) {
+      // Command axis i is averaged by the kernels of every axis it drives: x and y
+      // both take u_x and u_y through R(psi), each with its own lag, so for i < 2
+      // Lambda is the hull over the kernels of x and y (one decomposition then
+      // holds for both; with axis i's kernel alone, the x kernel's u_y was
+      // averaged with tau_y's weights: an error of (Lambda_x - Lambda_y) times
+      // the command's step, found by a sampled flight 3e-13 m outside a point
+      // airframe's face after one tick).
+      auto lam_v = [&](double th, std::size_t k) {
         if (th >= dt_pos.ub()) return Interval(0.0);
         const Interval rem = dt_pos - Interval(std::max(0.0, th));
-        return ((1.0 - exp_enclosure(-(rem / tau))) / (1.0 - E[i])) & Interval(0.0, 1.0);
+        return ((1.0 - exp_enclosure(-(rem / Interval(tau0_[k])))) / (1.0 - E[k])) & Interval(0.0, 1.0);
       };
-      auto lam_w = [&](double th) {
+      auto lam_w = [&](double th, std::size_t k) {
         if (th >= dt_pos.ub()) return Interval(0.0);
         const Interval rem = dt_pos - Interval(std::max(0.0, th));
-        return ((rem - tau * (1.0 - exp_enclosure(-(rem / tau)))) / REST[i]) & Interval(0.0, 1.0);
+        const Interval tau(tau0_[k]);
+        return ((rem - tau * (1.0 - exp_enclosure(-(rem / tau)))) / REST[k]) & Interval(0.0, 1.0);
       };
-      Interval Lv = th_lo > th_hi ? Interval(0.0, 1.0) : (lam_v(th_hi) | lam_v(th_lo));
-      Interval Lw = th_lo > th_hi ? Interval(0.0, 1.0) : (lam_w(th_hi) | lam_w(th_lo));
+      Interval Lv = Interval::empty(), Lw = Interval::empty();
+      for (std::size_t k = i < 2 ? 0 : 2; k < (i < 2 ? 2 : 3); ++k) {
+        Lv |= th_lo > th_hi ? Interval(0.0, 1.0) : (lam_v(th_hi, k) | lam_v(th_lo, k));
+        Lw |= th_lo > th_hi ? Interval(0.0, 1.0) : (lam_w(th_hi, k) | lam_w(th_lo, k));
+      }
       if (Lv.is_empty()) Lv = Interval(0.0, 1.0);
       if (Lw.is_empty()) Lw = Interval(0.0, 1.0);
       const double mv = 0.5 * (Lv.lb() + Lv.ub()), mw = 0.5 * (Lw.lb() + Lw.ub());

@@ -1,0 +1,108 @@
+// The drone model's closed-loop zonotope (monitoring/zonotope_closed_loop.hpp)
+// over one tick in which the acting command changes, against the exact solution.
+//
+// Oracle: with a point airframe and a point latency the first ticks of a tube are
+// an open-loop linear system driven by the known commands, so each position
+// coordinate is increasing in that axis' start position, start velocity and
+// (constant) disturbance, and its extremes over the start set are the flights
+// from the corners, solved here in closed form per piece in long double (error
+// ~1e-19 m, far below the 3e-13 m the bug this guards against put the face
+// inside the true set).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "tubewatch/control/waypoint_tracker.hpp"
+#include "tubewatch/monitoring/closed_loop_stepper.hpp"
+#include "tubewatch/monitoring/zonotope_closed_loop.hpp"
+
+namespace tubewatch {
+namespace {
+
+struct Command {
+  long double t, ux, uy;
+};
+
+// Axis i (0: x, 1: y) of the flight from w0, v0 with disturbance d over [t0, t1],
+// the command sent at c.t acting from c.t + L, turned by R(psi).
+long double exact_position(int i, long double w, long double v, long double d, long double k, long double tau,
+                           long double psi, long double L, const std::vector<Command>& sent, long double t0,
+                           long double t1) {
+  std::vector<long double> cuts{t0};
+  for (const Command& c : sent) {
+    if (c.t + L > t0 && c.t + L < t1) cuts.push_back(c.t + L);
+  }
+  cuts.push_back(t1);
+  for (std::size_t p = 0; p + 1 < cuts.size(); ++p) {
+    const long double mid = 0.5L * (cuts[p] + cuts[p + 1]);
+    const Command* cur = &sent.front();
+    for (const Command& c : sent) {
+      if (c.t + L <= mid) cur = &c;
+    }
+    const long double a = i == 0 ? std::cos(psi) * cur->ux - std::sin(psi) * cur->uy
+                                 : std::sin(psi) * cur->ux + std::cos(psi) * cur->uy;
+    const long double vs = k * a + tau * d, h = cuts[p + 1] - cuts[p];
+    const long double e = std::exp(-h / tau);
+    w += vs * h + (v - vs) * tau * (1.0L - e);
+    v = vs + (v - vs) * e;
+  }
+  return w;
+}
+
+// The authors' flight (../shared/data/tello-u2is/data1.txt, 2.769 s, values
+// inlined): the first tick of a tube in which the command sent 0.29 s earlier
+// takes over 5.8 ms after the tick's start, and x and y have different lags.
+TEST(ZonotopeKernels, ACommandChangingInsideATickIsEnclosedOnEveryAxisItDrives) {
+  LagVelocityModel l;
+  l.k = {Interval(0.6473204507638939), Interval(0.3258734904980802), Interval(0.19031109483233455)};
+  l.tau = {Interval(0.7050000000000002), Interval(0.6425000000000001), Interval(0.3375)};
+  l.beta_v = {Interval(-0.015270485754248662, 0.015270485754248662),
+              Interval(-0.07008463144302368, 0.07008463144302368), Interval(-0.0223, 0.0223)};
+  l.latency = Interval(0.29);
+  l.heading = Interval(0.28571638111405595);
+  UncertainModel model;
+  model.name = "point-airframe";
+  model.dynamics = l;
+  model.variation = ParameterVariation::kConstant;
+  model.observation = Observation::kNoisy;
+
+  ClosedLoopRoute route;
+  route.path = {Vec3{-0.48, 0.92, 1.38}, Vec3{1.5, 0.92, 1.38}};
+  const TrackerState tracker = initial_tracker_state(route.path, route.pi);
+  ZonotopeClosedLoop z(model, route, 0.005, 64);
+  const PositionBox w0{Interval(-0.486759, -0.47675899999999999), Interval(0.91602899999999998, 0.92602899999999999),
+                       Interval(1.3823099999999999, 1.3923100000000002)};
+  const IntervalVector3 v0{Interval(0.24520583467070572, 0.43404552311820571),
+                           Interval(-0.050445610231389222, 0.10174572500560028),
+                           Interval(-0.13730944383559085, 0.033807960156064812)};
+  const std::vector<SentCommand> sent{
+      {2.4741499999999998, {Interval(0.16905899999999999), Interval(-0.17011100000000001), Interval(-0.308006)}},
+      {2.4847000000000001, {Interval(0.16222300000000001), Interval(-0.170515), Interval(-0.306948)}},
+      {2.76892, {Interval(0.41691099999999998), Interval(-0.26790599999999998), Interval(-0.34634199999999998)}}};
+  const double t0 = 2.76892, t1 = 2.7793899999999998;
+  z.reset(w0, v0, tracker, t0, sent);
+  z.advance(Interval(t1) - Interval(t0), false);
+  const PositionBox box = z.hull();
+
+  // The commands as the zonotope got them (doubles, read exactly).
+  std::vector<Command> cmds;
+  for (std::size_t c = 0; c < 2; ++c) cmds.push_back({sent[c].t, sent[c].u[0].lb(), sent[c].u[1].lb()});
+  // The latency and heading as the model holds them (the doubles nearest 0.29 and psi).
+  const long double L = 0.29, psi = 0.28571638111405595;
+  for (int i = 0; i < 2; ++i) {
+    const long double k = l.k[i].lb(), tau = l.tau[i].lb();
+    const long double lo = exact_position(i, w0[i].lb(), v0[i].lb(), l.beta_v[i].lb(), k, tau, psi, L, cmds, t0, t1);
+    const long double hi = exact_position(i, w0[i].ub(), v0[i].ub(), l.beta_v[i].ub(), k, tau, psi, L, cmds, t0, t1);
+    EXPECT_LE(static_cast<long double>(box[i].lb()), lo) << "axis " << i << ": the face is "
+                                                         << static_cast<double>(box[i].lb() - lo) << " m inside";
+    EXPECT_GE(static_cast<long double>(box[i].ub()), hi) << "axis " << i << ": the face is "
+                                                         << static_cast<double>(hi - box[i].ub()) << " m inside";
+    // And tight: a point airframe's tick is the exact linear map, up to roundings.
+    EXPECT_LT(static_cast<double>(lo - box[i].lb()), 1e-9);
+    EXPECT_LT(static_cast<double>(box[i].ub() - hi), 1e-9);
+  }
+}
+
+}  // namespace
+}  // namespace tubewatch
