@@ -56,13 +56,16 @@ ZonotopeClosedLoop::ZonotopeClosedLoop(const UncertainModel& model, const Closed
   const LagVelocityModel& l = model.lag();
   for (std::size_t i = 0; i < 3; ++i) {
     k0_[i] = 0.5 * (l.k[i].lb() + l.k[i].ub());
-    tau0_[i] = 0.5 * (l.tau[i].lb() + l.tau[i].ub());
     centre_radius(l.beta_v[i], &dmid_[i], &drad_[i]);
-  }
-  for (std::size_t i = 0; i < 3; ++i) {
     double c = 0.0;
     centre_radius(l.k[i], &c, &dk_[i]);
-    centre_radius(l.tau[i], &c, &dtau_[i]);
+    // The lag's symbol is its rate theta = 1/tau, which enters v' = theta (k R u - v)
+    // + d linearly (the header, step 3): its box Theta = 1/[tau] (outward), centre
+    // theta0 and radius dtheta_; the nominal lag is tau0 = 1/theta0 (a double:
+    // param_effect computes against 1/tau0 itself, so its rounding is no error).
+    const Interval theta = Interval(1.0) / l.tau[i];
+    centre_radius(theta, &theta0_[i], &dtheta_[i]);
+    tau0_[i] = 1.0 / theta0_[i];
   }
   {
     double c = 0.0;
@@ -746,12 +749,16 @@ PositionBox ZonotopeClosedLoop::tick(Branch& b, const Interval& dt, const std::v
   auto param_effect = [&](std::size_t i, const std::array<double, 3>& ac, const std::array<double, 3>& spread,
                           const Interval& V, std::array<double, kParams>* coef) -> double {
     coef->fill(0.0);
-    const Interval K = around(k0_[i], dk_[i]), T = around(tau0_[i], dtau_[i]);
+    // The lag enters through its rate theta = 1/tau (constructor): Th is theta's box
+    // (theta0 +- dtheta), so h is bilinear in theta and the rest below has no
+    // linearisation error in the lag (with tau as the symbol, 1/tau^2 over a +-37 %
+    // [tau] made that rest larger than the first-order term itself).
+    const Interval K = around(k0_[i], dk_[i]), Th = around(theta0_[i], dtheta_[i]);
     const Interval t0(tau0_[i]), k0(k0_[i]);
     const Interval a0(ac[0]), a1(ac[1]), a2(ac[2]);
     Interval rP, rdP(0.0), rE, rR0;  // r_i(psi) = (R(psi) ac)_i over Psi, its derivative, at psi0, with R0
-    Interval m0(0.0), m1(0.0), m2(0.0);  // the row of (k/tau) R(psi) - (k0/tau0) R0 over P
-    const Interval KT = K / T, K0T = k0 / t0;
+    Interval m0(0.0), m1(0.0), m2(0.0);  // the row of theta k R(psi) - (k0/tau0) R0 over P
+    const Interval KT = K * Th, K0T = k0 / t0;
     double r0 = 0.0, rd0 = 0.0;
     if (i == 0) {
       rP = cP * a0 - sP * a1;
@@ -778,18 +785,25 @@ PositionBox ZonotopeClosedLoop::tick(Branch& b, const Interval& dt, const std::v
     }
     double vc = 0.0, vr = 0.0;
     centre_radius(V, &vc, &vr);
+    // h(p) = theta k r(psi) - theta vc, p = (k, theta, psi) = p0 + D eta with p0 =
+    // (k0, theta0, psi0): tau0 dh/dk = tau0 theta r, tau0 dh/dtheta = tau0 (k r - vc),
+    // tau0 dh/dpsi = tau0 theta k r'. The coefficients c_j are those at p0 with
+    // tau0 theta0 taken as 1 (any doubles would do: the rest bounds the difference).
     const double ck = dk_[i] * r0;
-    const double ctau = dtau_[i] * (vc - k0_[i] * r0) / tau0_[i];
+    const double ctau = tau0_[i] * dtheta_[i] * (k0_[i] * r0 - vc);
     const double cpsi = dpsi_ * k0_[i] * rd0;
-    const Interval Ak = t0 * Interval(dk_[i]) * rP / T;
-    const Interval Atau = t0 * Interval(dtau_[i]) * (Interval(vc) - K * rP) / sqr(T);
+    const Interval Ak = t0 * Interval(dk_[i]) * Th * rP;
+    const Interval Atau = t0 * Interval(dtheta_[i]) * (K * rP - Interval(vc));
     const Interval Apsi = t0 * Interval(dpsi_) * KT * rdP;
     Interval rest = Interval((Ak - Interval(ck)).mag()) + Interval((Atau - Interval(ctau)).mag());
     if (i < 2) rest += Interval((Apsi - Interval(cpsi)).mag());
+    // h(p0) against the nominal (k0/tau0) R0 ac - vc/tau0: the matrix of doubles, and
+    // theta0 against 1/tau0 (a rounding apart).
     rest += Interval((k0 * (rE - rR0)).mag());
+    rest += Interval((t0 * (Interval(theta0_[i]) - Interval(1.0) / t0) * (k0 * rE - Interval(vc))).mag());
     rest += t0 * (Interval(m0.mag()) * Interval(spread[0]) + Interval(m1.mag()) * Interval(spread[1]) +
                   Interval(m2.mag()) * Interval(spread[2]));
-    rest += Interval((t0 * (Interval(1.0) / T - Interval(1.0) / t0)).mag()) * Interval(vr);
+    rest += Interval((t0 * (Th - Interval(1.0) / t0)).mag()) * Interval(vr);
     (*coef)[i] = ck;
     (*coef)[3 + i] = ctau;
     if (i < 2) (*coef)[6] = cpsi;

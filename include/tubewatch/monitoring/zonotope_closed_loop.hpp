@@ -24,7 +24,12 @@
 //     finished branch (after the goal) has u = sigma, |sigma| <= s, a fresh
 //     term. The command is pushed into the ring with its send time.
 //  2. The acting command over [t, t + dt] is a command in force at some time
-//     of [t - L_hi, t + dt - L_lo] (DelayLine's rule): a = u_first + delta(t),
+//     of [t - L_hi, t + dt - L_lo] (DelayLine's rule). Each kernel of step 3
+//     averages it as u_first + sum_m Lambda(theta_m) (u_m - u_{m-1}), Lambda the
+//     kernel's mass after the time theta_m command m takes over; u_x and u_y drive
+//     both x and y (R(psi)), whose lags differ, so their Lambda is the hull over
+//     the x and y kernels (tests/monitoring/test_zonotope_kernels.cpp). As a set,
+//     a = u_first + delta(t),
 //     delta in hull(0, u_m - u_first) over the window's commands (plus, before
 //     the known commands, any |u| <= u_max): the first command exactly, the rest
 //     a bounded term (its range from the correlated differences, which are small).
@@ -34,11 +39,17 @@
 //     weights >= 0 of unit mass, so its private part lies within the largest
 //     command's private radius, one bounded term (counted in every difference,
 //     they grew with the window: a 12 ms latency spread made the tubes diverge).
-//  3. The true dynamics v' = (k R(psi) a - v)/tau + d differ from the nominal
-//     (k0 R0 a - v)/tau0 by eta = (k R / tau - k0 R0 / tau0) a - (1/tau - 1/tau0) v.
-//     The constant parameters are symbols of their own: p = p0 + D eta_p for
-//     k_x, k_y, k_z, tau_x, tau_y, tau_z and psi (generators 0..6 in every
-//     branch, never reduced). Averaged with a kernel, tau0 eta is its part linear
+//  3. The true dynamics v' = theta (k R(psi) a - v) + d, theta = 1/tau the lag's
+//     rate, differ from the nominal (k0 R0 a - v)/tau0 by eta = (theta k R - k0 R0
+//     / tau0) a - (theta - 1/tau0) v, tau0 = 1/theta0 with theta0 the centre of
+//     1/[tau]. The constant parameters are symbols of their own: p = p0 + D eta_p
+//     for k_x, k_y, k_z, theta_x, theta_y, theta_z and psi (generators 0..6 in
+//     every branch, never reduced). The rate, not tau, is the symbol because eta
+//     is linear in it: with tau, 1/tau^2 over a +-37 % [tau] made the rest below
+//     larger than the first-order part (the shipped drone model, data1.txt
+//     held out, zonotope mode, mean width at 1 s / 3 s: 0.168 / 0.985 m with tau,
+//     0.154 / 0.924 m with theta; a simulated straight flight, 3 s: 0.474 against
+//     0.392 m). Averaged with a kernel, tau0 eta is its part linear
 //     in eta_p at the acting command's and the velocity's centres (kept in those
 //     generators, so the feedback sees a drone that is, say, 5 % faster, and
 //     cancels it at the way point) plus a rest bounded by the mean value theorem
@@ -237,7 +248,9 @@ class ZonotopeClosedLoop {
   double hull_factor_;  // the acting command's uncorrelated hull is used when this much tighter (>= 1)
   std::array<double, 3> k0_{}, tau0_{}, dmid_{}, drad_{};
   double psi0_ = 0.0, c0_ = 1.0, s0_ = 0.0;
-  std::array<double, 3> dk_{}, dtau_{};  // the parameters' radii around k0_, tau0_ (rounded up)
+  std::array<double, 3> dk_{};  // k's radii around k0_ (rounded up)
+  // The lag's rate theta = 1/tau: centre and radius (rounded up); tau0_ = 1/theta0_.
+  std::array<double, 3> theta0_{}, dtheta_{};
   double dpsi_ = 0.0;
   std::uint64_t next_id_ = std::uint64_t{1} << 62;  // unique symbols (joins, reductions, starts)
   std::uint64_t ticks_ = 0;                          // ticks since reset, for tick_id
