@@ -22,7 +22,7 @@ fi
 skip=long
 # Under the sanitizers, the browser test (label browser: a web page in Chromium) is
 # left out; the plain build runs it.
-# Thirteen of the slowest tests under the sanitizers (13-53 s each there) are left out
+# Fourteen of the slowest tests under the sanitizers (13-53 s each there) are left out
 # of that run only, to keep .ci/run under 30 minutes on 2 cores (issue 13); the plain
 # run has them, and the sanitizer run covers their code through faster tests:
 #   DroneModel.ZonotopeClosedLoopContainsTheTrueFlight (the zonotope: FlightCertificate.*),
@@ -49,11 +49,13 @@ skip=long
 #   DroneModel.ZonotopeModeIsInsideTheBoxModeAndNarrower (16 s; the zonotope mode:
 #     FlightCertificate.*, CertifyingTree.*),
 #   Demo.TheSafeFlightHoldsAt1sAndTheUnsafeOneIsFlagged (13 s; the demo's pipeline
-#     runs in .ci/run's demo phase, and its parts have their own tests).
+#     runs in .ci/run's demo phase, and its parts have their own tests),
+#   ZonotopeKernels.SampledFlightsOfAPointAirframeStayInTheZonotopeTubesOfARealFlight
+#     (1.2 s in the plain build; the zonotope's tick: the one-tick test beside it).
 exclude=()
 if [[ "$dir" == build-asan ]]; then
   skip="long|browser"
-  exclude=(-E "^(DroneModel\.ZonotopeClosedLoopContainsTheTrueFlight|DroneModel\.IdentificationIsPhysicalProvedAndCrossValidated|CliPlan\.CertifiesAndTheMonitorReChecksTheCertificate|MissionCertified\.ReachesTheGoalWithoutContactOrAlarmForSeeds1To5|CertifyingTree\.MoreIterationsNeverGiveADearerPlan|MissionScenario\.CertifiedModeHoldsWhenAGustLeavesTheModel|CliPlan\.RepairsAFlightBesideAPostAndTheMonitorConfirmsIt|CliPlan\.TheCertifyingTreePlansAroundAPostAndTheMonitorConfirmsItsCertificate|DroneModel\.HeldOutRealFlightHoldsAt3sOpenLoop|IdentifyDroneSplit\.ProvedUnderTheSplitMonitorAndHoldsOnAFlightItWasNotFittedTo|CliIdentify\.DroneModelOnTheRealFlightIsPhysicalAndProved|DroneModel\.ZonotopeModeIsInsideTheBoxModeAndNarrower|Demo\.TheSafeFlightHoldsAt1sAndTheUnsafeOneIsFlagged)$")
+  exclude=(-E "^(DroneModel\.ZonotopeClosedLoopContainsTheTrueFlight|DroneModel\.IdentificationIsPhysicalProvedAndCrossValidated|CliPlan\.CertifiesAndTheMonitorReChecksTheCertificate|MissionCertified\.ReachesTheGoalWithoutContactOrAlarmForSeeds1To5|CertifyingTree\.MoreIterationsNeverGiveADearerPlan|MissionScenario\.CertifiedModeHoldsWhenAGustLeavesTheModel|CliPlan\.RepairsAFlightBesideAPostAndTheMonitorConfirmsIt|CliPlan\.TheCertifyingTreePlansAroundAPostAndTheMonitorConfirmsItsCertificate|DroneModel\.HeldOutRealFlightHoldsAt3sOpenLoop|IdentifyDroneSplit\.ProvedUnderTheSplitMonitorAndHoldsOnAFlightItWasNotFittedTo|CliIdentify\.DroneModelOnTheRealFlightIsPhysicalAndProved|DroneModel\.ZonotopeModeIsInsideTheBoxModeAndNarrower|Demo\.TheSafeFlightHoldsAt1sAndTheUnsafeOneIsFlagged|ZonotopeKernels\.SampledFlightsOfAPointAirframeStayInTheZonotopeTubesOfARealFlight)$")
 fi
 cmake -S . -B "$dir" "${opts[@]}" >/dev/null
 cmake --build "$dir" -j2

@@ -13,9 +13,16 @@
 #include <cmath>
 #include <vector>
 
+#include "support/shared_data.hpp"
 #include "tubewatch/control/waypoint_tracker.hpp"
+#include "tubewatch/identification/identify.hpp"
+#include "tubewatch/io/flight_log_csv.hpp"
+#include "tubewatch/models/model_file.hpp"
 #include "tubewatch/monitoring/closed_loop_stepper.hpp"
+#include "tubewatch/monitoring/monitor.hpp"
+#include "tubewatch/monitoring/sampled_tube.hpp"
 #include "tubewatch/monitoring/zonotope_closed_loop.hpp"
+#include "tubewatch/scene/scene_file.hpp"
 
 namespace tubewatch {
 namespace {
@@ -102,6 +109,33 @@ TEST(ZonotopeKernels, ACommandChangingInsideATickIsEnclosedOnEveryAxisItDrives) 
     EXPECT_LT(static_cast<double>(lo - box[i].lb()), 1e-9);
     EXPECT_LT(static_cast<double>(box[i].ub() - hi), 1e-9);
   }
+}
+
+// The same bug on a whole flight: with a point airframe (the shipped model's
+// midpoints: every face of the set is reached by some flight), the model's own
+// flights from each tube's start set (monitoring/sampled_tube.hpp) stay inside the
+// zonotope mode's 1 s tubes on the authors' held-out flight. Before the fix 46 of
+// 3187 compared samples had a sampled flight outside (by 1e-12 to 2e-9 m).
+TEST(ZonotopeKernels, SampledFlightsOfAPointAirframeStayInTheZonotopeTubesOfARealFlight) {
+  TW_REQUIRE_SHARED(held_path, "data/tello-u2is/data1.txt");
+  UncertainModel model = load_model(std::string(TUBEWATCH_SOURCE_DIR) + "/examples/models/tello-u2is-drone.yaml");
+  LagVelocityModel& l = std::get<LagVelocityModel>(model.dynamics);
+  for (std::size_t i = 0; i < 3; ++i) {
+    l.k[i] = Interval(0.5 * (l.k[i].lb() + l.k[i].ub()));
+    l.tau[i] = Interval(0.5 * (l.tau[i].lb() + l.tau[i].ub()));
+  }
+  l.heading = Interval(0.5 * (l.heading.lb() + l.heading.ub()));
+  const FlightLog held = drop_first_seconds(read_flight_log(held_path), 1.0);
+  const Scene scene = load_scene(std::string(TUBEWATCH_SOURCE_DIR) + "/examples/scenes/u2is-paper.yaml");
+  MonitorSettings ms;
+  ms.mode = MonitorMode::kClosedLoop;
+  ms.sensor_box_m = 0.005;
+  ms.closed_loop.zonotope = true;
+  ms.keep_steps = true;
+  const HorizonResult r = monitor_horizon(held, scene, model, ms, 1.0);
+  const TubeTightness t = measure_tightness(held, model, ms, r.tubes, {10, 1});
+  EXPECT_GT(t.checked, 3000u);
+  EXPECT_EQ(t.escapes, 0u);
 }
 
 }  // namespace
