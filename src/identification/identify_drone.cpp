@@ -77,12 +77,7 @@ UncertainModel make_model(const Structure& s, const IntervalVector3& d, const Dr
   l.latency = s.latency;
   l.heading = s.heading;
   l.u_max = st.u_max;
-  UncertainModel m;
-  m.name = "identified-drone";
-  m.dynamics = l;
-  m.variation = ParameterVariation::kConstant;
-  m.observation = Observation::kNoisy;
-  return m;
+  return lag_drone_model("identified-drone", l);
 }
 
 // A tube of the monitor's open loop on one log: start s, compared samples s+1 .. last.

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "tubewatch/core/error.hpp"
 
@@ -151,6 +152,15 @@ UncertainModel sim_drone_model() {
   m.variation = ParameterVariation::kConstant;
   m.observation = Observation::kNoisy;
   m.sensor_box_m = 0.005;
+  return m;
+}
+
+UncertainModel lag_drone_model(std::string name, const LagVelocityModel& lag) {
+  UncertainModel m;
+  m.name = std::move(name);
+  m.dynamics = lag;
+  m.variation = ParameterVariation::kConstant;
+  m.observation = Observation::kNoisy;
   return m;
 }
 

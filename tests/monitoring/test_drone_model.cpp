@@ -36,12 +36,7 @@ UncertainModel drone_model() {
   l.latency = Interval(0.26, 0.32);
   l.heading = Interval(0.25, 0.34);
   l.u_max = 1.0;
-  UncertainModel m;
-  m.name = "drone-test";
-  m.dynamics = l;
-  m.variation = ParameterVariation::kConstant;
-  m.observation = Observation::kNoisy;
-  return m;
+  return lag_drone_model("drone-test", l);
 }
 
 double draw(const Interval& x, std::mt19937_64& rng) {

@@ -68,11 +68,7 @@ TEST(ZonotopeKernels, ACommandChangingInsideATickIsEnclosedOnEveryAxisItDrives) 
               Interval(-0.07008463144302368, 0.07008463144302368), Interval(-0.0223, 0.0223)};
   l.latency = Interval(0.29);
   l.heading = Interval(0.28571638111405595);
-  UncertainModel model;
-  model.name = "point-airframe";
-  model.dynamics = l;
-  model.variation = ParameterVariation::kConstant;
-  model.observation = Observation::kNoisy;
+  const UncertainModel model = lag_drone_model("point-airframe", l);
 
   ClosedLoopRoute route;
   route.path = {Vec3{-0.48, 0.92, 1.38}, Vec3{1.5, 0.92, 1.38}};

@@ -135,6 +135,10 @@ UncertainModel paper_eq8_model();
 /// simulated flights (examples/models/sim-drone.yaml: the commands, the held-out
 /// figures; tests check that the two agree). The default model of `mission`.
 UncertainModel sim_drone_model();
+/// The drone model of a lag model's parameters: constant over a tube (they are the
+/// airframe's), measurements noisy (the tube encloses the position), as `identify`
+/// writes it. Exact (a value).
+UncertainModel lag_drone_model(std::string name, const LagVelocityModel& lag);
 /// A preset by name ("paper", "paper-eq8", "sim-drone"), or nullopt.
 std::optional<UncertainModel> model_preset(const std::string& name);
 
