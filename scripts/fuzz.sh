@@ -3,7 +3,8 @@
 # in build-fuzz/ and runs each, a few at a time; exits non-zero when any target finds
 # a crash, a sanitizer report, a leak, a timeout (> 1 s for one input) or an
 # out-of-memory (> 1 GiB), and prints per target the executions it made.
-#   bash scripts/fuzz.sh                    60 s per target, 2 targets at a time
+#   bash scripts/fuzz.sh                    60 s per target, 2 targets at a time (3 in a
+#                                           last round that would hold only one)
 #   bash scripts/fuzz.sh --seconds 300      300 s per target
 #   bash scripts/fuzz.sh --runs 10000000    10^7 executions per target (the long job;
 #                                           with --seconds too, whichever comes first)
@@ -33,7 +34,9 @@ ros=0
 build_dir=build-fuzz
 build_jobs=1
 build=1
-all_targets=(scene model mission flight_log path_csv tello_state ulog certificate)
+# The order they run in: the three with the smallest, fastest inputs last (see the
+# runs below).
+all_targets=(scene model mission ulog certificate flight_log path_csv tello_state)
 targets=("${all_targets[@]}")
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -51,7 +54,16 @@ while [[ $# -gt 0 ]]; do
   esac
 done
 if [[ -z "$seconds" && -z "$runs" ]]; then seconds=60; fi
-if [[ $ros -eq 1 && " ${targets[*]} " != *" rosbag "* ]]; then targets+=(rosbag); fi
+if [[ $ros -eq 1 && " ${targets[*]} " != *" rosbag "* ]]; then
+  # Before the three light ones, so that they still end the list.
+  ordered=()
+  for t in "${targets[@]}"; do
+    if [[ "$t" == flight_log ]]; then ordered+=(rosbag); fi
+    ordered+=("$t")
+  done
+  [[ " ${ordered[*]} " == *" rosbag "* ]] || ordered+=(rosbag)
+  targets=("${ordered[@]}")
+fi
 for t in "${targets[@]}"; do
   if [[ "$t" == rosbag ]]; then ros=1; continue; fi
   if [[ ! " ${all_targets[*]} " == *" $t "* ]]; then
@@ -216,16 +228,32 @@ for t in "${targets[@]}"; do
   fi
   rm -f "$out/logs/$t.rc" "$out/logs/$t.log"
 done
-echo "fuzz: ${targets[*]}: ${runs:+$runs runs}${runs:+${seconds:+ or }}${seconds:+$seconds s} each, $jobs at a time" >&2
+together=""
+if [[ -z "$runs" && ${#targets[@]} -gt $jobs && $((${#targets[@]} % jobs)) -eq 1 ]]; then
+  together=" (the last $((jobs + 1)) together)"
+fi
+echo "fuzz: ${targets[*]}: ${runs:+$runs runs}${runs:+${seconds:+ or }}${seconds:+$seconds s} each, $jobs at a time$together" >&2
 start=$(date +%s)
 running=0
+n=${#targets[@]}
+idx=0
 for t in "${targets[@]}"; do
-  if [[ $running -ge $jobs ]]; then
+  # Timed runs (CI): when one target would be left alone for a last round (9 targets,
+  # 2 at a time), it joins the round before, so 3 run at once for that round: each
+  # still runs its full time, the phase is one round (60 s) shorter. They are the
+  # lightest targets (the list's order): inputs of a few bytes to a few KB that run
+  # in microseconds, far from the 1 s limit with 2/3 of a core each. (More at once
+  # did starve: a 22 ms certificate input hit the 1 s limit with five jobs on two
+  # cores.) The long job (--runs) keeps `jobs` at a time.
+  joins=0
+  if [[ -z "$runs" && $idx -eq $((n - 1)) && $n -gt $jobs && $((n % jobs)) -eq 1 ]]; then joins=1; fi
+  if [[ $running -ge $jobs && $joins -eq 0 ]]; then
     wait -n || true
     running=$((running - 1))
   fi
   run_one "$t" &
   running=$((running + 1))
+  idx=$((idx + 1))
 done
 wait || true
 
