@@ -267,16 +267,86 @@ void ZonotopeClosedLoop::join(Zono& into, const Zono& from) {
     into.id.push_back(from.id[h]);
   }
   for (std::size_t i = 0; i < 3; ++i) {
-    std::array<double, 3> z{0, 0, 0};
-    z[i] = up(bw[i], into.size());
-    if (z[i] > 0.0) add_generator(into, z, {0, 0, 0});
-    z[i] = up(bv[i], into.size());
-    if (z[i] > 0.0) add_generator(into, {0, 0, 0}, z);
+    bw[i] = up(bw[i], into.size());
+    bv[i] = up(bv[i], into.size());
+  }
+  for (std::size_t k = 0; k < kRing * 3; ++k) bu[k] = up(bu[k], into.size());
+  add_axis_terms(into, bw, bv, bu);
+}
+
+void ZonotopeClosedLoop::add_axis_terms(Zono& z, const std::array<double, 3>& bw, const std::array<double, 3>& bv,
+                                        const std::vector<double>& bu) {
+  // The coordinates: w_i (i), v_i (3 + i), ring entry slot's axis i (6 + 3 slot + i),
+  // the live entries only (the others are overwritten before they are read). A
+  // generator with exactly one non-zero coordinate j, coefficient a, is "aligned"
+  // with j. Adding a term delta in [-r, r] to coordinate j alone is then done by
+  // a -> sign(a) (|a| + r): for every value a e + delta (|e| <= 1) of the old
+  // generator and the term, e' = (a e + delta) / (|a| + r) is in [-1, 1] and gives
+  // the same point, and no other coordinate changes, so the set holds the old set
+  // plus the term. Which symbol it is (shared with other branches or not) does not
+  // matter: a join's enclosure holds for any symbols. Why: each join added one
+  // generator per live ring entry and axis for its roundings (kTiny at least), about
+  // a hundred a tick in a branch near its target (the count traced on command.txt),
+  // so the order reduction ran about every other tick. Measured (2026-12-25): the
+  // zonotope mode on data1.txt at 1 s and 3 s, 10.0-10.2 s before, 9.3 s after, the
+  // same output. The parameters' symbols are left alone.
+  constexpr std::size_t kCoords = 6 + kRing * 3;
+  std::array<std::size_t, kCoords> aligned;
+  aligned.fill(kNone);
+  const std::size_t G = z.size();
+  for (std::size_t g = kParams; g < G; ++g) {
+    std::size_t found = kNone, count = 0;
+    auto note = [&](double c, std::size_t coordinate) {
+      if (c != 0.0) {
+        found = coordinate;
+        ++count;
+      }
+    };
+    for (std::size_t i = 0; i < 3 && count < 2; ++i) {
+      note(z.gw[i][g], i);
+      note(z.gv[i][g], 3 + i);
+    }
+    for (std::size_t e = e_first_; e < e_next_ && count < 2; ++e) {
+      const std::size_t slot = e % kRing;
+      for (std::size_t i = 0; i < 3; ++i) note(z.gu[(g * kRing + slot) * 3 + i], 6 + slot * 3 + i);
+    }
+    if (count == 1) aligned[found] = g;
+  }
+  auto widen = [](double& a, double r) {
+    const double m = (Interval(std::fabs(a)) + Interval(r)).ub();
+    a = a < 0.0 ? -m : m;
+  };
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (bw[i] > 0.0) {
+      if (aligned[i] != kNone) {
+        widen(z.gw[i][aligned[i]], bw[i]);
+      } else {
+        std::array<double, 3> c{0, 0, 0};
+        c[i] = bw[i];
+        add_generator(z, c, {0, 0, 0});
+      }
+    }
+    if (bv[i] > 0.0) {
+      if (aligned[3 + i] != kNone) {
+        widen(z.gv[i][aligned[3 + i]], bv[i]);
+      } else {
+        std::array<double, 3> c{0, 0, 0};
+        c[i] = bv[i];
+        add_generator(z, {0, 0, 0}, c);
+      }
+    }
   }
   for (std::size_t e = e_first_; e < e_next_; ++e) {
     const std::size_t slot = e % kRing;
     for (std::size_t i = 0; i < 3; ++i) {
-      if (bu[slot * 3 + i] > 0.0) add_command_generator(into, slot, i, up(bu[slot * 3 + i], into.size()));
+      const double r = bu[slot * 3 + i];
+      if (!(r > 0.0)) continue;
+      const std::size_t g = aligned[6 + slot * 3 + i];
+      if (g != kNone) {
+        widen(z.gu[(g * kRing + slot) * 3 + i], r);
+      } else {
+        add_command_generator(z, slot, i, r);
+      }
     }
   }
 }

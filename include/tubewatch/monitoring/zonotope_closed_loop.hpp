@@ -233,6 +233,12 @@ class ZonotopeClosedLoop {
   static std::array<double, 3> radius_v(const Zono& z) { return radius(z.gv); }
   void switch_and_merge();
   void join(Zono& into, const Zono& from);
+  // Terms of one coordinate each (w, v, the ring's entries: radii, rounded up),
+  // added to a generator already aligned with that coordinate where there is one
+  // (.cpp: why sound), else as a new generator.
+  void add_axis_terms(Zono& z, const std::array<double, 3>& bw, const std::array<double, 3>& bv,
+                      const std::vector<double>& bu);
+  static constexpr std::size_t kNone = ~std::size_t{0};
   // Reduction: the same symbols in every branch (chosen in the largest), boxed
   // into generators with the same ids (base + coordinate).
   void reduce_all();
