@@ -24,6 +24,9 @@ constexpr double kTiny = 1e-300;  // per term: underflow
 // |coefficients|, metres and m/s) is boxed with the roundings, not kept whole.
 constexpr double kJoinBoxBelow = 1e-5;
 
+// No generator (add_axis_terms' table of aligned generators).
+constexpr std::size_t kNone = ~std::size_t{0};
+
 // An upper bound of a sum of n non-negative doubles summed in round-to-nearest
 // (each partial sum's error is at most 2^-53 of it: (1 + 2^-53)^n < 1 + 1e-12 for
 // the sizes here), and of a product bound's own rounding.
@@ -316,25 +319,25 @@ void ZonotopeClosedLoop::add_axis_terms(Zono& z, const std::array<double, 3>& bw
     const double m = (Interval(std::fabs(a)) + Interval(r)).ub();
     a = a < 0.0 ? -m : m;
   };
+  // w_i (velocity = false) or v_i (true): widen its aligned generator, else a new one.
+  auto add_state_term = [&](std::size_t i, bool velocity, double r) {
+    if (!(r > 0.0)) return;
+    const std::size_t g = aligned[(velocity ? 3 : 0) + i];
+    if (g != kNone) {
+      widen(velocity ? z.gv[i][g] : z.gw[i][g], r);
+      return;
+    }
+    std::array<double, 3> c{0, 0, 0};
+    c[i] = r;
+    if (velocity) {
+      add_generator(z, {0, 0, 0}, c);
+    } else {
+      add_generator(z, c, {0, 0, 0});
+    }
+  };
   for (std::size_t i = 0; i < 3; ++i) {
-    if (bw[i] > 0.0) {
-      if (aligned[i] != kNone) {
-        widen(z.gw[i][aligned[i]], bw[i]);
-      } else {
-        std::array<double, 3> c{0, 0, 0};
-        c[i] = bw[i];
-        add_generator(z, c, {0, 0, 0});
-      }
-    }
-    if (bv[i] > 0.0) {
-      if (aligned[3 + i] != kNone) {
-        widen(z.gv[i][aligned[3 + i]], bv[i]);
-      } else {
-        std::array<double, 3> c{0, 0, 0};
-        c[i] = bv[i];
-        add_generator(z, {0, 0, 0}, c);
-      }
-    }
+    add_state_term(i, false, bw[i]);
+    add_state_term(i, true, bv[i]);
   }
   for (std::size_t e = e_first_; e < e_next_; ++e) {
     const std::size_t slot = e % kRing;

@@ -238,7 +238,6 @@ class ZonotopeClosedLoop {
   // (.cpp: why sound), else as a new generator.
   void add_axis_terms(Zono& z, const std::array<double, 3>& bw, const std::array<double, 3>& bv,
                       const std::vector<double>& bu);
-  static constexpr std::size_t kNone = ~std::size_t{0};
   // Reduction: the same symbols in every branch (chosen in the largest), boxed
   // into generators with the same ids (base + coordinate).
   void reduce_all();
