@@ -21,6 +21,7 @@
 #include <iosfwd>
 #include <limits>
 
+#include "tubewatch/arithmetic/branchless_rounding.hpp"
 #include "tubewatch/arithmetic/rounding.hpp"
 
 namespace tubewatch {
@@ -116,20 +117,27 @@ class Interval {
   /// [lo - r, hi + r], outward rounded (r >= 0).
   Interval inflate(double r) const noexcept {
     if (is_empty()) return *this;
-    return Interval(rounding::sub_down(lo_, r), rounding::add_up(hi_, r), Raw{});
+    return Interval(branchless::sub_down(lo_, r), branchless::add_up(hi_, r), Raw{});
   }
 
   // ---- arithmetic ----------------------------------------------------------
   // + and - are tightest; *, / (and sqr, sqrt below) are tightest when the
   // bound's magnitude is >= 2^-960 and at most one ulp wider below that
   // (rounding.hpp: the side of the rounding error is known exactly).
+  // +, - and * round through branchless_rounding.hpp: the same bounds as
+  // rounding.hpp's, bit for bit (the proof is there, and the closed-loop
+  // regression suite compares the two on random and special operands), with
+  // the outward step chosen by a mask, because the side of a rounding error is
+  // a coin toss and its branch was mispredicted about half the time (the drone
+  // model's online update at 3 s: p99 149-162 us before, 110-111 us with this
+  // and the ring DelayLine; docs/online.md).
   friend Interval operator+(const Interval& x, const Interval& y) noexcept {
     if (x.is_empty() || y.is_empty()) return empty();
-    return Interval(rounding::add_down(x.lo_, y.lo_), rounding::add_up(x.hi_, y.hi_), Raw{});
+    return Interval(branchless::add_down(x.lo_, y.lo_), branchless::add_up(x.hi_, y.hi_), Raw{});
   }
   friend Interval operator-(const Interval& x, const Interval& y) noexcept {
     if (x.is_empty() || y.is_empty()) return empty();
-    return Interval(rounding::sub_down(x.lo_, y.hi_), rounding::sub_up(x.hi_, y.lo_), Raw{});
+    return Interval(branchless::sub_down(x.lo_, y.hi_), branchless::sub_up(x.hi_, y.lo_), Raw{});
   }
   /// Negation (exact).
   friend constexpr Interval operator-(const Interval& x) noexcept {
@@ -178,7 +186,8 @@ inline double Interval::rad() const noexcept {
 }
 
 inline Interval operator*(const Interval& x, const Interval& y) noexcept {
-  using namespace rounding;
+  using branchless::mul_down;
+  using branchless::mul_up;
   if (x.is_empty() || y.is_empty()) return Interval::empty();
   const double a = x.lo_, b = x.hi_, c = y.lo_, d = y.hi_;
   if ((a == 0.0 && b == 0.0) || (c == 0.0 && d == 0.0)) return Interval(0.0);
