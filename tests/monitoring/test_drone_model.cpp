@@ -248,6 +248,96 @@ TEST(DroneModel, DelayLineHullsWhatIsInForce) {
   EXPECT_DOUBLE_EQ(out[3].t, 0.10);
 }
 
+// The line is a ring (its head moves instead of its entries): checked against a
+// plain vector with push's rule, over pushes that wrap it many times, fill it
+// (the oldest forgotten anyway), copy it mid-ring and hull two copies. Every
+// query must answer bit for bit as the reference does.
+TEST(DroneModel, DelayLineRingAnswersAsAPlainList) {
+  struct Ref {
+    struct E {
+      double t_lo, t_hi;
+      IntervalVector3 u;
+    };
+    std::vector<E> e;
+    void push(double t_lo, double t_hi, const IntervalVector3& u, double keep_after) {
+      std::size_t drop = 0;
+      while (drop + 1 < e.size() && e[drop + 1].t_hi <= keep_after) ++drop;
+      if (e.size() - drop == DelayLine::kCapacity) ++drop;
+      e.erase(e.begin(), e.begin() + static_cast<std::ptrdiff_t>(drop));
+      e.push_back({t_lo, t_hi, u});
+    }
+    IntervalVector3 acting(double a, double b, double u_max) const {
+      IntervalVector3 h{Interval::empty(), Interval::empty(), Interval::empty()};
+      if (e.empty() || a < e[0].t_hi) {
+        h = {Interval(-u_max, u_max), Interval(-u_max, u_max), Interval(-u_max, u_max)};
+        if (e.empty()) return h;
+      }
+      for (std::size_t i = 0; i < e.size(); ++i) {
+        if (e[i].t_lo > b) break;
+        if (i + 1 < e.size() && e[i + 1].t_lo <= a && e[i + 1].t_hi <= a) continue;
+        for (std::size_t k = 0; k < 3; ++k) h[k] |= e[i].u[k];
+      }
+      return h;
+    }
+  };
+  auto same = [](const IntervalVector3& x, const IntervalVector3& y) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (!(x[k].lb() == y[k].lb() && x[k].ub() == y[k].ub())) return false;
+    }
+    return true;
+  };
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  DelayLine line, copy;
+  Ref ref, ref_copy;
+  double t = 0.0;
+  std::size_t wrapped_checks = 0;
+  for (int j = 0; j < 3000; ++j) {
+    t += 0.01;
+    const double c = unit(rng);
+    const IntervalVector3 u{Interval(c - 0.01, c + 0.01), Interval(-c), Interval(0.5 * c)};
+    // Mostly a keep-after 0.3 s back (a latency), sometimes none (the line fills
+    // up and forgets its oldest entry because it is full).
+    const double keep_after = (j / 200) % 2 == 0 ? t - 0.3 : -1.0;
+    line.push(t, t + 0.001, u, keep_after);
+    ref.push(t, t + 0.001, u, keep_after);
+    ASSERT_EQ(line.size(), ref.e.size()) << "push " << j;
+    ASSERT_EQ(line.newest_t_hi(), ref.e.back().t_hi);
+    for (double back : {0.0, 0.05, 0.2, 0.31, 1.0}) {
+      const double a = t - back, b = t - back + 0.02;
+      ASSERT_TRUE(same(line.acting(a, b, 0.8), ref.acting(a, b, 0.8))) << "push " << j << " window " << back;
+    }
+    if (j % 97 == 0) {
+      copy = line;  // mid-ring: re-based at slot 0
+      ref_copy = ref;
+      ++wrapped_checks;
+    }
+    if (j % 97 == 50) {
+      // The copy has since fallen behind: other send times, refused.
+      EXPECT_FALSE(copy.hull_with(line));
+      DelayLine twin = line;
+      ASSERT_TRUE(twin.hull_with(line));
+      std::array<SentCommand, DelayLine::kCapacity> a{}, b{};
+      ASSERT_EQ(twin.export_to(a), line.export_to(b));
+      for (std::size_t i = 0; i < line.size(); ++i) {
+        ASSERT_EQ(a[i].t, b[i].t);
+        ASSERT_TRUE(same(a[i].u, b[i].u));
+      }
+    }
+    if (j % 97 == 10) {
+      // The copy keeps answering as the list it was copied from.
+      copy.push(t, t + 0.001, u, keep_after);
+      ref_copy.push(t, t + 0.001, u, keep_after);
+      ASSERT_TRUE(same(copy.acting(t - 0.2, t - 0.18, 0.8), ref_copy.acting(t - 0.2, t - 0.18, 0.8)));
+    }
+  }
+  // Export, oldest first, the newest last.
+  std::array<SentCommand, 5> out{};
+  ASSERT_EQ(line.export_to(out), 5u);
+  for (std::size_t i = 0; i < 5; ++i) EXPECT_EQ(out[i].t, ref.e[ref.e.size() - 5 + i].t_lo);
+  EXPECT_GT(wrapped_checks, 20u);
+}
+
 TEST(DroneModel, ModelFileRoundTripsLatencyHeadingAndObservation) {
   const UncertainModel m = drone_model();
   const UncertainModel back = parse_model(model_to_yaml(m), "round.yaml");

@@ -40,11 +40,22 @@ class DelayLine {
  public:
   static constexpr std::size_t kCapacity = 48;
 
-  void clear() noexcept { size_ = 0; }
+  DelayLine() = default;
+  // Copies carry the live entries only (a closed-loop tube copies its branches'
+  // lines at every way point switch and merge; the array is 3 KB, the live part
+  // a fraction of it), re-based at slot 0: the same logical entries in the same
+  // order, so every query answers as on the original.
+  DelayLine(const DelayLine& o) noexcept { assign(o); }
+  DelayLine& operator=(const DelayLine& o) noexcept {
+    if (this != &o) assign(o);
+    return *this;
+  }
+
+  void clear() noexcept { head_ = size_ = 0; }
   std::size_t size() const noexcept { return size_; }
   /// The send time's upper bound of the newest entry (-inf when empty).
   double newest_t_hi() const noexcept {
-    return size_ == 0 ? -std::numeric_limits<double>::infinity() : e_[size_ - 1].t_hi;
+    return size_ == 0 ? -std::numeric_limits<double>::infinity() : at(size_ - 1).t_hi;
   }
 
   /// Appends a command sent at a time in [t_lo, t_hi] (not before the newest
@@ -52,29 +63,31 @@ class DelayLine {
   void push(double t_lo, double t_hi, const IntervalVector3& u, double keep_after) noexcept {
     // Entry 0 is needed while entry 1 may not yet be in force at keep_after.
     std::size_t drop = 0;
-    while (drop + 1 < size_ && e_[drop + 1].t_hi <= keep_after) ++drop;
+    while (drop + 1 < size_ && at(drop + 1).t_hi <= keep_after) ++drop;
     if (size_ - drop == kCapacity) ++drop;
-    if (drop > 0) {
-      for (std::size_t i = drop; i < size_; ++i) e_[i - drop] = e_[i];
-      size_ -= drop;
-    }
-    e_[size_++] = {t_lo, t_hi, u};
+    // A ring: forgetting the oldest entries moves the head, not the entries
+    // (a shift of the array at every tick was a tenth of the drone model's tick).
+    head_ = wrap(head_ + drop);
+    size_ -= drop;
+    slot(size_) = {t_lo, t_hi, u};
+    ++size_;
   }
 
   /// The hull of the commands in force at some time of [a, b] (a <= b), with
   /// [-u_max, u_max] on every axis when a may precede the oldest entry.
   IntervalVector3 acting(double a, double b, double u_max) const noexcept {
     IntervalVector3 h{Interval::empty(), Interval::empty(), Interval::empty()};
-    if (size_ == 0 || a < e_[0].t_hi) {
+    if (size_ == 0 || a < at(0).t_hi) {
       const Interval any(-u_max, u_max);
       h = {any, any, any};
       if (size_ == 0) return h;
     }
     for (std::size_t i = 0; i < size_; ++i) {
-      if (e_[i].t_lo > b) break;
-      const bool ended_before = i + 1 < size_ && e_[i + 1].t_lo <= a && e_[i + 1].t_hi <= a;
+      const Entry& e = at(i);
+      if (e.t_lo > b) break;
+      const bool ended_before = i + 1 < size_ && at(i + 1).t_lo <= a && at(i + 1).t_hi <= a;
       if (ended_before) continue;
-      for (std::size_t k = 0; k < 3; ++k) h[k] |= e_[i].u[k];
+      for (std::size_t k = 0; k < 3; ++k) h[k] |= e.u[k];
     }
     return h;
   }
@@ -84,7 +97,7 @@ class DelayLine {
   /// most out.size()).
   std::size_t export_to(std::span<SentCommand> out) const noexcept {
     const std::size_t n = std::min(out.size(), size_);
-    for (std::size_t i = 0; i < n; ++i) out[i] = {e_[size_ - n + i].t_lo, e_[size_ - n + i].u};
+    for (std::size_t i = 0; i < n; ++i) out[i] = {at(size_ - n + i).t_lo, at(size_ - n + i).u};
     return n;
   }
 
@@ -94,10 +107,10 @@ class DelayLine {
   bool hull_with(const DelayLine& o) noexcept {
     if (o.size_ != size_) return false;
     for (std::size_t i = 0; i < size_; ++i) {
-      if (!(e_[i].t_lo == o.e_[i].t_lo && e_[i].t_hi == o.e_[i].t_hi)) return false;
+      if (!(at(i).t_lo == o.at(i).t_lo && at(i).t_hi == o.at(i).t_hi)) return false;
     }
     for (std::size_t i = 0; i < size_; ++i) {
-      for (std::size_t k = 0; k < 3; ++k) e_[i].u[k] |= o.e_[i].u[k];
+      for (std::size_t k = 0; k < 3; ++k) slot(i).u[k] |= o.at(i).u[k];
     }
     return true;
   }
@@ -107,7 +120,17 @@ class DelayLine {
     double t_lo = 0.0, t_hi = 0.0;
     IntervalVector3 u{};
   };
+  static constexpr std::size_t wrap(std::size_t i) noexcept { return i >= kCapacity ? i - kCapacity : i; }
+  // Logical entry i (0: the oldest), i < kCapacity.
+  const Entry& at(std::size_t i) const noexcept { return e_[wrap(head_ + i)]; }
+  Entry& slot(std::size_t i) noexcept { return e_[wrap(head_ + i)]; }
+  void assign(const DelayLine& o) noexcept {
+    for (std::size_t i = 0; i < o.size_; ++i) e_[i] = o.at(i);
+    head_ = 0;
+    size_ = o.size_;
+  }
   std::array<Entry, kCapacity> e_{};
+  std::size_t head_ = 0;  // slot of the oldest entry
   std::size_t size_ = 0;
 };
 
