@@ -8,9 +8,15 @@
 // either way): the closed-loop regression suite compares them bit for bit with
 // the reference (TUBEWATCH_TICK_ROUNDING paths) on every run. Worth it on a hot
 // function that does much interval arithmetic per call (the ifunc dispatch costs
-// an indirect call). GCC on x86-64 only; elsewhere one build.
+// an indirect call). Every call in such a function is inlined (flatten): an
+// Interval operator left out of line (GCC stops inlining operator* once its
+// branchless roundings make it long) is compiled once, for the default target,
+// and its std::fma is then the libm call again (lag_axis_advance: 16 % of the
+// drone model's online update went to it). Functions marked noinline (the
+// rare slow paths of branchless_rounding.hpp) stay calls. GCC on x86-64 only;
+// elsewhere one build.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define TUBEWATCH_FMA_CLONES [[gnu::target_clones("fma", "default")]]
+#define TUBEWATCH_FMA_CLONES [[gnu::target_clones("fma", "default"), gnu::flatten]]
 #else
 #define TUBEWATCH_FMA_CLONES
 #endif
