@@ -111,6 +111,10 @@ add_executable(tubewatch_compare_certified_planning comparisons/compare_certifie
 target_link_libraries(tubewatch_compare_certified_planning PRIVATE tubewatch)
 set_target_properties(tubewatch_compare_certified_planning PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_compile_definitions(tubewatch_compare_certified_planning PRIVATE TUBEWATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(tubewatch_probe_switching comparisons/probe_switch_superposition.cpp)
+target_link_libraries(tubewatch_probe_switching PRIVATE tubewatch)
+set_target_properties(tubewatch_probe_switching PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_compile_definitions(tubewatch_probe_switching PRIVATE TUBEWATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(NOT bench_srcs)
