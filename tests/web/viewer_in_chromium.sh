@@ -57,12 +57,19 @@ if not r.get("pixels_changed"): problems.append("a slider step did not change th
 for p in problems: print("FAIL:", p)
 sys.exit(1 if problems else 0)
 PY
-"$browser" "${flags[@]}" --virtual-time-budget=4000 --dump-dom "file://$report#tw-play" \
-  > "$dir/play.html" 2> "$dir/play.log"
-root=$(check_root "$dir/play.html")
-frames=$(sed -n 's/.*data-frames="\([0-9]*\)".*/\1/p' <<< "$root")
 # Headless Chromium drives animation frames from virtual time, a few per run:
-# two show that the play loop redraws without an error.
+# two show that the play loop redraws without an error. Up to three runs: on a
+# loaded machine (CI, 2026-12-25, tests two at a time) one run drew a single frame
+# (7 when quiet); a play loop that is broken fails all three.
+for attempt in 1 2 3; do
+  "$browser" "${flags[@]}" --virtual-time-budget=4000 --dump-dom "file://$report#tw-play" \
+    > "$dir/play.html" 2> "$dir/play.log"
+  root=$(check_root "$dir/play.html")
+  frames=$(sed -n 's/.*data-frames="\([0-9]*\)".*/\1/p' <<< "$root")
+  [[ "$root" == *'data-errors'* ]] && break
+  [[ -n "$frames" && "$frames" -ge 2 ]] && break
+  echo "play run $attempt: ${frames:-no} frames"
+done
 if [[ -z "$frames" || "$frames" -lt 2 || "$root" == *'data-errors'* ]]; then
   echo "FAIL: it did not play cleanly (frames: ${frames:-none}; root: $root)"
   fail=1
