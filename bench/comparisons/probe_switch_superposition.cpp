@@ -34,7 +34,7 @@
 // arithmetic, and the correlated variant's rho is an estimate).
 //
 //   tubewatch_probe_switching [--log FILE] [--horizon S] [--sensor-box R]
-//       [--velocity-box V] [--flights N] [--seed N] [--correlated] [--verbose]
+//       [--velocity-box V] [--disturbance-scale F] [--flights N] [--seed N] [--correlated] [--verbose]
 // docs/identification.md, "Switch times instead of copies", has the figures.
 #include <algorithm>
 #include <array>
@@ -84,6 +84,7 @@ Form times(double a, const Form& x) {
 struct Settings {
   std::string log = std::string(TUBEWATCH_SOURCE_DIR) + "/../shared/data/tello-u2is/command.txt";
   double horizon = 3.0, r = 0.005, vr = 0.05;
+  double disturbance_scale = 1.0;  // the model's [d] radius times this (0: none)
   int flights = 30;
   unsigned long long seed = 1;
   bool correlated = false, verbose = false;
@@ -514,6 +515,8 @@ int main(int argc, char** argv) {
       cfg.r = std::atof(next());
     } else if (a == "--velocity-box") {
       cfg.vr = std::atof(next());
+    } else if (a == "--disturbance-scale") {
+      cfg.disturbance_scale = std::atof(next());
     } else if (a == "--flights") {
       cfg.flights = std::atoi(next());
     } else if (a == "--seed") {
@@ -524,14 +527,17 @@ int main(int argc, char** argv) {
       cfg.verbose = true;
     } else {
       std::fprintf(stderr,
-                   "usage: %s [--log FILE] [--horizon S] [--sensor-box R] [--velocity-box V] [--flights N] [--seed N] "
-                   "[--correlated] [--verbose]\n",
+                   "usage: %s [--log FILE] [--horizon S] [--sensor-box R] [--velocity-box V] [--disturbance-scale F] "
+                   "[--flights N] [--seed N] [--correlated] [--verbose]\n",
                    argv[0]);
       return 2;
     }
   }
-  if (!(cfg.horizon > 0.0) || !(cfg.r >= 0.0) || !(cfg.vr >= 0.0) || cfg.flights < 1) {
-    std::fprintf(stderr, "probe_switch_superposition: --horizon > 0, --sensor-box >= 0, --velocity-box >= 0, --flights >= 1\n");
+  if (!(cfg.horizon > 0.0) || !(cfg.r >= 0.0) || !(cfg.vr >= 0.0) || !(cfg.disturbance_scale >= 0.0) ||
+      cfg.flights < 1) {
+    std::fprintf(stderr,
+                 "probe_switch_superposition: --horizon > 0, --sensor-box >= 0, --velocity-box >= 0, "
+                 "--disturbance-scale >= 0, --flights >= 1\n");
     return 2;
   }
   try {
@@ -555,15 +561,16 @@ int main(int argc, char** argv) {
       L.k[i] = lag.k[i].mid();
       L.tau[i] = lag.tau[i].mid();
       L.dmid[i] = lag.beta_v[i].mid();
-      L.drad[i] = lag.beta_v[i].rad();
+      L.drad[i] = cfg.disturbance_scale * lag.beta_v[i].rad();
       L.e[i] = std::exp(-L.dt / L.tau[i]);
       L.g[i] = L.tau[i] * (1 - L.e[i]);
     }
     const Responses R = step_responses(L, static_cast<int>(cfg.horizon / L.dt) + 8);
     std::mt19937_64 rng(cfg.seed);
-    std::printf("probe_switch_superposition: %s, %s, horizon %g s, sensor box %g m, start velocity +-%g m/s, %d flights a tube, seed %llu\n",
+    std::printf("probe_switch_superposition: %s, %s, horizon %g s, sensor box %g m, start velocity +-%g m/s, "
+                "disturbance x%g, %d flights a tube, seed %llu\n",
                 cfg.log.c_str(), cfg.correlated ? "correlated switch times" : "independent switch ranges", cfg.horizon,
-                cfg.r, cfg.vr, cfg.flights, cfg.seed);
+                cfg.r, cfg.vr, cfg.disturbance_scale, cfg.flights, cfg.seed);
     double end = 0.0, sampled = 0.0, mean = 0.0, stop_side = 0.0, stop_time = 0.0;
     long outside = 0, checks = 0;
     int used = 0, lost = 0, goal = 0;
