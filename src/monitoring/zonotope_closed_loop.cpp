@@ -273,7 +273,9 @@ void ZonotopeClosedLoop::join(Zono& into, const Zono& from) {
     bw[i] = up(bw[i], into.size());
     bv[i] = up(bv[i], into.size());
   }
-  for (std::size_t k = 0; k < kRing * 3; ++k) bu[k] = up(bu[k], into.size());
+  for (std::size_t e = e_first_; e < e_next_; ++e) {  // the live entries: the only ones read
+    for (std::size_t i = 0; i < 3; ++i) bu[(e % kRing) * 3 + i] = up(bu[(e % kRing) * 3 + i], into.size());
+  }
   add_axis_terms(into, bw, bv, bu);
 }
 

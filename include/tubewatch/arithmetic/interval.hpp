@@ -128,9 +128,8 @@ class Interval {
   // rounding.hpp's, bit for bit (the proof is there, and the closed-loop
   // regression suite compares the two on random and special operands), with
   // the outward step chosen by a mask, because the side of a rounding error is
-  // a coin toss and its branch was mispredicted about half the time (the drone
-  // model's online update at 3 s: p99 149-162 us before, 110-111 us with this
-  // and the ring DelayLine; docs/online.md).
+  // a coin toss and its branch was mispredicted about half the time
+  // (docs/online.md, the drone model's online update, has the figures).
   friend Interval operator+(const Interval& x, const Interval& y) noexcept {
     if (x.is_empty() || y.is_empty()) return empty();
     return Interval(branchless::add_down(x.lo_, y.lo_), branchless::add_up(x.hi_, y.hi_), Raw{});
