@@ -775,58 +775,113 @@ PositionBox ClosedLoopStepper::meet_or_first(const PositionBox& a, const Positio
   return m;
 }
 
-// The box branches and the zonotope's are two enclosures of the same states, a
-// branch per tracker state in each (both merge equal tracker states). Every true
-// state with tracker state T lies in both engines' branch T, so (i) a branch of
-// one engine whose tracker state the other has not holds no true state and is
-// dropped, (ii) a pair whose position or velocity ranges do not meet holds none
-// either and is dropped, and (iii) each box branch is met with its zonotope
-// branch's ranges (position and velocity: exact intersections). Why: the
+// The box branches and the zonotope's are two enclosures of the same flights.
+// A box branch in state T holds flights in state T; a zonotope branch in state T
+// holds every flight in T or in one of its pending states (a pure one: exactly
+// the flights in T; zonotope_closed_loop.cpp, switch_and_merge). So every true
+// flight in state T lies in the box branch T and in every zonotope branch that
+// holds T, and (i) a box branch no zonotope branch holds holds no flight and is
+// dropped, as is one whose position or velocity ranges miss those of a
+// zonotope branch that holds it; (ii) a zonotope branch none of whose states is
+// a box branch's holds no flight and is dropped; (iii) a zonotope branch's
+// oldest pending state no box branch is in has been left by every flight
+// (states only advance, and its flights are in that state or later ones): it is
+// no longer pending (close_pending), and so on for the next; (iv) each box
+// branch is met with the ranges of the zonotope branch in its own state, or
+// else with those of each branch that holds it (exact intersections). Why: the
 // zonotope keeps the feedback's correlation where boxes wrap, the boxes bound
-// what the zonotope's joins let grow, and the box engine's switch tests then run
-// on the narrower boxes. The zonotope itself is left as it is: meeting it with
-// the boxes (Alamo, Bravo and Camacho's strip intersection, Automatica 2005) was
-// tried and made the tubes wider, since the cut coordinate loses its correlation
-// with the others. If every branch would be dropped (the model contradicted by
-// its own bounds, never for sound engines), nothing is changed: larger sets are
-// still enclosures.
+// what the zonotope lets grow, and the box engine's switch tests, which run on
+// the narrower boxes, close the zonotope's pending switches. The zonotope
+// itself is not cut: meeting it with the boxes (Alamo, Bravo and Camacho's
+// strip intersection, Automatica 2005) was tried and made the tubes wider,
+// since the cut coordinate loses its correlation with the others. If every box
+// branch would be dropped (the model contradicted by its own bounds, never for
+// sound engines), nothing is changed: larger sets are still enclosures.
 void ClosedLoopStepper::couple_with_zonotope() {
   const std::size_t nz = zono_->branches();
-  const std::size_t none = branches_.size();
-  std::vector<std::size_t> box_of(nz, none);
-  std::vector<char> keep_box(branches_.size(), 0);
+  auto holds = [&](std::size_t zb, const TrackerState& t) {
+    if (zono_->tracker(zb) == t) return true;
+    const std::vector<TrackerState>& p = zono_->pending(zb);
+    return std::find(p.begin(), p.end(), t) != p.end();
+  };
   std::vector<PositionBox> zw_of(nz);
   std::vector<IntervalVector3> zv_of(nz);
-  std::size_t pairs = 0;
   for (std::size_t zb = 0; zb < nz; ++zb) {
-    const TrackerState& t = zono_->tracker(zb);
-    std::size_t bb = 0;
-    while (bb < branches_.size() && !(branches_[bb].tracker == t)) ++bb;
-    if (bb == none) continue;
-    const PositionBox& zw = zw_of[zb] = zono_->position_range(zb);
-    const IntervalVector3& zv = zv_of[zb] = zono_->velocity_range(zb);
-    bool empty = false;
-    for (std::size_t i = 0; i < 3; ++i) {
-      empty = empty || (zw[i] & branches_[bb].position[i]).is_empty() ||
-              (zv[i] & branches_[bb].prop.velocity()[i]).is_empty();
-    }
-    if (empty) continue;
-    box_of[zb] = bb;
-    keep_box[bb] = 1;
-    ++pairs;
+    zw_of[zb] = zono_->position_range(zb);
+    zv_of[zb] = zono_->velocity_range(zb);
   }
-  if (pairs == 0) return;
+  std::vector<char> keep_box(branches_.size(), 0);
+  std::size_t kept_boxes = 0;
+  for (std::size_t bb = 0; bb < branches_.size(); ++bb) {
+    bool held = false, empty = false;
+    for (std::size_t zb = 0; zb < nz && !empty; ++zb) {
+      if (!holds(zb, branches_[bb].tracker)) continue;
+      held = true;
+      for (std::size_t i = 0; i < 3; ++i) {
+        empty = empty || (zw_of[zb][i] & branches_[bb].position[i]).is_empty() ||
+                (zv_of[zb][i] & branches_[bb].prop.velocity()[i]).is_empty();
+      }
+    }
+    if (!held || empty) continue;
+    keep_box[bb] = 1;
+    ++kept_boxes;
+  }
+  if (kept_boxes == 0) return;
+  auto box_in = [&](const TrackerState& t) {
+    for (std::size_t bb = 0; bb < branches_.size(); ++bb) {
+      if (keep_box[bb] && branches_[bb].tracker == t) return true;
+    }
+    return false;
+  };
+  // (ii) and (iii), then (iv) on the zonotope branches that are left.
   for (std::size_t zb = nz; zb-- > 0;) {
-    const std::size_t bb = box_of[zb];
-    if (bb == none) {
+    bool any = box_in(zono_->tracker(zb));
+    for (const TrackerState& p : zono_->pending(zb)) any = any || box_in(p);
+    if (!any) {
       zono_->erase_branch(zb);
+      zw_of.erase(zw_of.begin() + static_cast<std::ptrdiff_t>(zb));
+      zv_of.erase(zv_of.begin() + static_cast<std::ptrdiff_t>(zb));
       continue;
     }
+    while (!zono_->pending(zb).empty() && !box_in(zono_->pending(zb).front())) {
+      zono_->close_pending(zb, zono_->pending(zb).front());
+    }
+  }
+  // (v) A pending zonotope branch whose own state no box branch is in, and whose
+  // pending states' flights are each held by the zonotope branch in that state,
+  // holds no flight the others do not: dropped (a switch the boxes have not seen
+  // yet; the zonotope opens it again, from the branch in the earlier state, when
+  // it may happen). The route's way points beyond the boxes' are then unused
+  // (rebind's rule).
+  auto own_branch = [&](const TrackerState& t, std::size_t except) {
+    for (std::size_t zb = 0; zb < zono_->branches(); ++zb) {
+      if (zb != except && zono_->tracker(zb) == t) return true;
+    }
+    return false;
+  };
+  for (std::size_t zb = zono_->branches(); zb-- > 0;) {
+    if (zono_->pure(zb) || box_in(zono_->tracker(zb))) continue;
+    bool redundant = true;
+    for (const TrackerState& p : zono_->pending(zb)) redundant = redundant && (!box_in(p) || own_branch(p, zb));
+    if (!redundant) continue;
+    zono_->erase_branch(zb);
+    zw_of.erase(zw_of.begin() + static_cast<std::ptrdiff_t>(zb));
+    zv_of.erase(zv_of.begin() + static_cast<std::ptrdiff_t>(zb));
+  }
+  for (std::size_t bb = 0; bb < branches_.size(); ++bb) {
+    if (!keep_box[bb]) continue;
     Branch& br = branches_[bb];
+    std::size_t own = zono_->branches();
+    for (std::size_t zb = 0; zb < zono_->branches(); ++zb) {
+      if (zono_->tracker(zb) == br.tracker) own = zb;
+    }
     IntervalVector3 v = br.prop.velocity();
-    for (std::size_t i = 0; i < 3; ++i) {
-      br.position[i] &= zw_of[zb][i];
-      v[i] &= zv_of[zb][i];
+    for (std::size_t zb = 0; zb < zono_->branches(); ++zb) {
+      if (own != zono_->branches() ? zb != own : !holds(zb, br.tracker)) continue;
+      for (std::size_t i = 0; i < 3; ++i) {
+        br.position[i] &= zw_of[zb][i];
+        v[i] &= zv_of[zb][i];
+      }
     }
     br.prop.restrict_position(br.position);
     br.prop.restrict_velocity(v);

@@ -356,8 +356,57 @@ void ZonotopeClosedLoop::add_axis_terms(Zono& z, const std::array<double, 3>& bw
   }
 }
 
+// Way point switching: the switch time, not its outcome, is the uncertain
+// quantity. A copy of the whole set at every tick where a switch is possible,
+// joined with the copies of the ticks before, made the tubes diverge
+// (docs/identification.md: the copies hold states that cannot have switched
+// yet, which fly to the next target early and switch again). Instead:
+//  * A pure branch (lower empty) holds exactly the flights in its state S. Until
+//    it may reach its target, nothing happens. Where it may (the box test below),
+//    and no branch in state next(S) exists yet, a branch B in state next(S) is
+//    made as a copy of it with lower = [S]: B holds every flight of the pure
+//    branch whether it has switched or not, and from then on its command's
+//    target is S.target + s (next.target - S.target) with s in [0, 1] a fresh
+//    symbol at each tick (advance(): one generator along the targets' step).
+//    Why it is an enclosure: a flight that switches at tick j has the target
+//    S.target before j and next.target from j on, so its command at every tick
+//    is the law at some s in {0, 1}; B's set is propagated for every sequence of
+//    values in [0, 1], so it holds that flight whatever j is. The pure branch
+//    goes on with S (its flights have not switched: exactly the flights of B
+//    with s = 0 so far), so the test "every flight of S has reached the target"
+//    is made on the flights that have not switched, not on the whole set.
+//  * Where the pure branch certainly reaches its target (every flight in S
+//    switches at this tick), it is dropped and S is no longer pending in any
+//    branch (its s is 1 from now on: the step's generator is no longer made).
+//    Without a branch in next(S) it simply switches (the earlier rule).
+//  * A pending branch B (in state T, lower non-empty) that may reach T's target
+//    makes, in the same way, a branch in next(T) with lower = B.lower + [T] (its
+//    flights' targets: any of the states, with one symbol per pending step; the
+//    steps' s are monotone in truth, independent here: a larger set). A pending
+//    branch never switches itself (its flights in lower states cannot switch
+//    T yet); it becomes pure when its lower states are all left.
+// Dropping branches stays sound: a pure branch in state S that certainly
+// switches holds no flight in S after this tick, and every pending branch above
+// it holds those flights (they are in its set for every s). Two branches with
+// the same state (never made by the rules above) are joined, with the longer
+// pending list (a suffix of it: a superset of the targets).
 void ZonotopeClosedLoop::switch_and_merge() {
   const std::size_t n = branches_.size();
+  std::vector<char> drop(n, 0);
+  std::vector<TrackerState> closed;
+  auto has_state = [&](const TrackerState& t) {
+    for (const Branch& b : branches_) {
+      if (b.tracker == t) return true;
+    }
+    return false;
+  };
+  // A branch in state t whose pending states include s.
+  auto holds_pending = [&](const TrackerState& t, const TrackerState& s) {
+    for (const Branch& b : branches_) {
+      if (b.tracker == t && std::find(b.lower.begin(), b.lower.end(), s) != b.lower.end()) return true;
+    }
+    return false;
+  };
   for (std::size_t bi = 0; bi < n; ++bi) {
     if (branches_[bi].tracker.finished) continue;
     const std::array<double, 3> rw = radius_w(branches_[bi].z);
@@ -368,18 +417,35 @@ void ZonotopeClosedLoop::switch_and_merge() {
       hi += sqr(Interval(d.mag()));
     }
     if (!(lo.lb() < branches_[bi].possibly_below)) continue;
-    const bool certainly = hi.ub() < branches_[bi].certainly_below;
+    const bool pure = branches_[bi].pure();
+    const bool certainly = pure && hi.ub() < branches_[bi].certainly_below;
     const TrackerState next = tubewatch::advance(route_->path, route_->pi, branches_[bi].tracker);
+    const bool next_exists = has_state(next);
     if (certainly) {
-      set_tracker(branches_[bi], next);
-    } else {
+      // Every flight of this pure branch switches now: S is left for good.
+      closed.push_back(branches_[bi].tracker);
+      if (holds_pending(next, branches_[bi].tracker)) {
+        drop[bi] = 1;  // the branch in next(S) already holds these flights
+      } else {
+        set_tracker(branches_[bi], next);  // joined below with a branch in next(S), if any
+      }
+    } else if (!next_exists) {
       Branch copy = branches_[bi];
+      copy.lower.push_back(branches_[bi].tracker);
       set_tracker(copy, next);
       branches_.push_back(std::move(copy));
+      drop.push_back(0);
+    }
+  }
+  for (std::size_t bi = 0; bi < branches_.size(); ++bi) {
+    for (const TrackerState& c : closed) {
+      std::vector<TrackerState>& lower = branches_[bi].lower;
+      if (!lower.empty() && lower.front() == c) lower.erase(lower.begin());
     }
   }
   std::size_t kept = 0;
   for (std::size_t i = 0; i < branches_.size(); ++i) {
+    if (drop[i]) continue;
     std::size_t j = 0;
     while (j < kept && !(branches_[j].tracker == branches_[i].tracker)) ++j;
     if (j == kept) {
@@ -387,6 +453,14 @@ void ZonotopeClosedLoop::switch_and_merge() {
       ++kept;
     } else {
       join(branches_[j].z, branches_[i].z);
+      std::vector<TrackerState>& a = branches_[j].lower;
+      const std::vector<TrackerState>& b = branches_[i].lower;
+      const std::vector<TrackerState>& longer = a.size() >= b.size() ? a : b;
+      const std::vector<TrackerState>& shorter = a.size() >= b.size() ? b : a;
+      if (!std::equal(shorter.rbegin(), shorter.rend(), longer.rbegin())) {
+        throw ValidationError("closed loop (zonotope): two branches of one way point state with unrelated pending switches");
+      }
+      if (b.size() > a.size()) a = b;
     }
   }
   branches_.resize(kept);
@@ -394,6 +468,13 @@ void ZonotopeClosedLoop::switch_and_merge() {
     throw ValidationError("closed loop: more than " + std::to_string(max_branches_) +
                           " way point branches in one tube; raise max_branches or shorten the horizon");
   }
+}
+
+bool ZonotopeClosedLoop::close_pending(std::size_t b, const TrackerState& left) {
+  std::vector<TrackerState>& lower = branches_.at(b).lower;
+  if (lower.empty() || !(lower.front() == left)) return false;
+  lower.erase(lower.begin());
+  return true;
 }
 
 void ZonotopeClosedLoop::reduce_all() {
@@ -525,13 +606,42 @@ PositionBox ZonotopeClosedLoop::advance(const Interval& dt, bool allow_switch) {
           err[i] += std::fabs(c);
         }
       }
+      // A pending branch (switch_and_merge): its flights' target is
+      // tracker.target - sum_k (1 - s_k) d_k, d_k the step from lower[k] to the
+      // next state, s_k in [0, 1] each tick; with s_k = (1 + sigma_k)/2 that is
+      // tc + sum_k sigma_k h_k, tc = tracker.target - sum_k h_k and h_k = d_k / 2,
+      // one fresh symbol sigma_k per step (its generator: kp h_k on the command).
+      // tc and h_k are doubles: their distance to the exact values is at most
+      // kErr (|target| + sum_k |h_k|) (m + 1) per axis (m + 1 roundings of
+      // terms of at most that size each), added to the rounding term below.
+      const std::size_t m = b.tracker.finished ? 0 : b.lower.size();
+      std::array<double, 3> tc{}, hsum{}, terr{};
+      for (std::size_t i = 0; i < 3; ++i) tc[i] = b.tracker.target[static_cast<int>(i)];
+      std::vector<std::array<double, 3>> h(m);
+      for (std::size_t k = 0; k < m; ++k) {
+        const TrackerState& to = k + 1 < m ? b.lower[k + 1] : b.tracker;
+        for (std::size_t i = 0; i < 3; ++i) {
+          const int ii = static_cast<int>(i);
+          h[k][i] = 0.5 * (to.target[ii] - b.lower[k].target[ii]);
+          hsum[i] += std::fabs(h[k][i]);
+        }
+      }
       for (std::size_t i = 0; i < 3; ++i) {
-        const double target = b.tracker.target[static_cast<int>(i)];
+        for (std::size_t k = 0; k < m; ++k) tc[i] -= h[k][i];
+        terr[i] = m == 0 ? 0.0 : kErr * (std::fabs(b.tracker.target[static_cast<int>(i)]) + hsum[i]) *
+                                     static_cast<double>(m + 1);
+      }
+      const std::size_t pending_first = z.size();
+      for (std::size_t k = 0; k < m; ++k) add_generator(z, {0, 0, 0}, {0, 0, 0});
+      for (std::size_t i = 0; i < 3; ++i) {
+        const double target = tc[i];
         const double xc = kp * (target - z.w[i]);
         const double rounding = kErr * (std::fabs(xc) + kp * std::fabs(target) + kp * std::fabs(z.w[i])) +
-                                up(err[i], G0) * kErr + kTiny;
-        // The law's range over the set (noise and rounding included), outward.
-        const double rx = (Interval(kp) * Interval(rw[i] + r_)).ub() * (1.0 + 1e-12) + rounding;
+                                up(err[i], G0) * kErr + kTiny + (Interval(kp) * Interval(terr[i])).ub();
+        // The law's range over the set (noise, pending steps and rounding
+        // included), outward.
+        const double rx = (Interval(kp) * (Interval(rw[i] + r_) + Interval(hsum[i]))).ub() * (1.0 + 1e-12) +
+                          rounding;
         const Interval x = around(xc, rx);
         double centre = xc, rad = rounding, lambda = 1.0;
         if (b.tracker.finished) {
@@ -564,6 +674,13 @@ PositionBox ZonotopeClosedLoop::advance(const Interval& dt, bool allow_switch) {
           rad = rr + lambda * rounding + kErr * (std::fabs(centre) + std::fabs(lambda * xc)) + kTiny;
           for (std::size_t g = 0; g < G0; ++g) z.gu[(g * kRing + slot) * 3 + i] *= lambda;
           rad += kErr * lambda * up(err[i], G0);
+        }
+        // The pending steps' generators, scaled like the law's (finished: no
+        // law, m = 0); each coefficient's rounding is added to the bounded term.
+        for (std::size_t k = 0; k < m; ++k) {
+          const double c = kp * h[k][i] * lambda;
+          z.gu[((pending_first + k) * kRing + slot) * 3 + i] = c;
+          rad += kErr * std::fabs(c) + kTiny;
         }
         z.u[slot][i] = centre;
         if (r_ > 0.0 && !b.tracker.finished) {

@@ -10,7 +10,11 @@
 // inside the true set).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
+#include <random>
 #include <vector>
 
 #include "support/shared_data.hpp"
@@ -132,6 +136,107 @@ TEST(ZonotopeKernels, SampledFlightsOfAPointAirframeStayInTheZonotopeTubesOfARea
   const TubeTightness t = measure_tightness(held, model, ms, r.tubes, {10, 1});
   EXPECT_GT(t.checked, 3000u);
   EXPECT_EQ(t.escapes, 0u);
+}
+
+// A way point switch's time as the uncertain quantity (zonotope_closed_loop.cpp,
+// switch_and_merge): the engine alone, without the box engine it is met with in
+// the monitor, against flights of the same discrete loop. A point airframe (the
+// shipped model's midpoints), the latency a whole number of periods, a constant
+// disturbance at a bound or inside, noise on every measurement the controller
+// sees, and a start box wide enough (6 cm) that a switch is uncertain for several
+// ticks, so that pending branches are made, carried and closed. Each flight is
+// solved tick by tick in closed form (long double) and must lie, at every tick's
+// end, in the hull of the engine's branches.
+TEST(ZonotopeKernels, PendingSwitchesHoldEveryFlightOfTheLoop) {
+  UncertainModel model = load_model(std::string(TUBEWATCH_SOURCE_DIR) + "/examples/models/tello-u2is-drone.yaml");
+  LagVelocityModel& l = std::get<LagVelocityModel>(model.dynamics);
+  const double dt = 0.0105;
+  const int D = 28;  // latency D periods
+  for (std::size_t i = 0; i < 3; ++i) {
+    l.k[i] = Interval(0.5 * (l.k[i].lb() + l.k[i].ub()));
+    l.tau[i] = Interval(0.5 * (l.tau[i].lb() + l.tau[i].ub()));
+  }
+  l.heading = Interval(0.5 * (l.heading.lb() + l.heading.ub()));
+  l.latency = Interval(D * dt);
+  ClosedLoopRoute route;
+  route.path = {Vec3{0, 0, 1}, Vec3{1.5, 0.4, 1}, Vec3{1.6, 1.6, 1.2}};
+  route.pi.intermediate_spacing = 0.25;
+  const double r = 0.005, r0 = 0.03, rv = 0.05, horizon = 5.0;
+  ZonotopeClosedLoop z(model, route, r, 256);
+  PositionBox b0;
+  for (int a = 0; a < 3; ++a) b0[a] = Interval(route.path[0][a] - r0, route.path[0][a] + r0);
+  const IntervalVector3 v0{Interval(-rv, rv), Interval(-rv, rv), Interval(-rv, rv)};
+  std::vector<SentCommand> sent;
+  for (int j = D + 2; j >= 1; --j) sent.push_back({-j * dt, {Interval(0.0), Interval(0.0), Interval(0.0)}});
+  z.reset(b0, v0, initial_tracker_state(route.path, route.pi), 0.0, sent);
+  const int ticks = static_cast<int>(horizon / dt);
+  std::vector<PositionBox> hulls;
+  std::size_t most_pending = 0, pending_ticks = 0;
+  for (int k = 0; k < ticks; ++k) {
+    z.advance(Interval(dt), k > 0);
+    hulls.push_back(z.hull());
+    std::size_t pending = 0;
+    for (std::size_t q = 0; q < z.branches(); ++q) pending += z.pure(q) ? 0 : 1;
+    most_pending = std::max(most_pending, pending);
+    pending_ticks += pending > 0 ? 1 : 0;
+  }
+  EXPECT_GE(most_pending, 1u);
+  EXPECT_GT(pending_ticks, 20u);
+  std::printf("ticks with a pending switch: %zu of %d, at most %zu pending branches, %zu branches at the end\n",
+              pending_ticks, ticks, most_pending, z.branches());
+
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  auto pick = [&](double radius) {
+    const double u = unit(rng);
+    return std::fabs(u) > 0.6 ? (u > 0 ? radius : -radius) : u * radius;  // the bounds 40 % of the time
+  };
+  const long double c = std::cos(static_cast<long double>(l.heading.lb()));
+  const long double sn = std::sin(static_cast<long double>(l.heading.lb()));
+  std::size_t checked = 0, outside = 0, switched = 0;
+  for (int f = 0; f < 40; ++f) {
+    long double w[3], v[3], d[3];
+    for (int a = 0; a < 3; ++a) {
+      w[a] = route.path[0][a] + pick(r0);
+      v[a] = pick(rv);
+      const double dm = 0.5 * (l.beta_v[a].lb() + l.beta_v[a].ub());
+      d[a] = dm + pick(0.5 * (l.beta_v[a].ub() - l.beta_v[a].lb()));
+    }
+    std::vector<std::array<long double, 3>> u(D + 2, {0.0L, 0.0L, 0.0L});  // sent before t0
+    TrackerState tr = initial_tracker_state(route.path, route.pi);
+    for (int k = 0; k < ticks; ++k) {
+      // The controller: measure, switch (at most once a loop, none at the tube's first), command.
+      Vec3 meas{};
+      for (int a = 0; a < 3; ++a) meas[a] = static_cast<double>(w[a]) + pick(r);
+      if (k > 0 && !tr.finished && distance(meas, tr.target) < target_margin(route.path, route.pi, tr)) {
+        tr = tubewatch::advance(route.path, route.pi, tr);
+        ++switched;
+      }
+      std::array<long double, 3> cmd{};
+      for (int a = 0; a < 3; ++a) {
+        const double x = route.pi.kp * (tr.target[a] - meas[a]);
+        cmd[a] = tr.finished ? 0.0L : std::clamp(x, -route.pi.saturation, route.pi.saturation);
+      }
+      u.push_back(cmd);
+      // The command acting over this tick: sent D periods ago, turned by R(psi).
+      const std::array<long double, 3>& in = u[u.size() - 1 - D];
+      const long double act[3] = {c * in[0] - sn * in[1], sn * in[0] + c * in[1], in[2]};
+      for (int a = 0; a < 3; ++a) {
+        const long double k0 = l.k[a].lb(), tau = l.tau[a].lb();
+        const long double vs = k0 * act[a] + tau * d[a], e = std::exp(-static_cast<long double>(dt) / tau);
+        w[a] += vs * dt + (v[a] - vs) * tau * (1.0L - e);
+        v[a] = vs + (v[a] - vs) * e;
+      }
+      for (int a = 0; a < 3; ++a) {
+        const bool in_box = static_cast<long double>(hulls[k][a].lb()) <= w[a] + 1e-12L &&
+                            w[a] - 1e-12L <= static_cast<long double>(hulls[k][a].ub());
+        outside += in_box ? 0 : 1;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_EQ(outside, 0u) << "of " << checked;
+  EXPECT_GT(switched, 40u * 4u);  // the flights cross several intermediate targets
 }
 
 }  // namespace

@@ -78,8 +78,17 @@
 // The ranges (sums of |coefficients|) are rounded up. Merging two branches with
 // the same tracker state keeps their midpoint as the centre and adds one
 // generator per coordinate with half their difference (a box hull: sound).
-// Way points: a branch per tracker state, as the box stepper, each with its own
-// generators (a split copies them: the symbols made before it are shared, by id).
+// Way points: a switch's time, not its outcome, is the uncertain quantity (the
+// .cpp's switch_and_merge has the rule and its proof). A pure branch holds the
+// flights of one tracker state; where it may reach its target, a pending branch
+// is made in the next state that holds every flight of the pure one, switched or
+// not, its command's target the old one plus s (the step) with s in [0, 1] a
+// fresh symbol at each tick; the pure branch goes on with the flights that have
+// not switched, and where it certainly reaches its target it is dropped and the
+// switch is no longer pending. (Until 2026-12-25 a switch copied the whole set at
+// every tick where it was possible and joined the copies: each copy held flights
+// that could not have switched yet, and the tubes diverged.) Branches copy their
+// generators (the symbols made before a split are shared, by id).
 // The terms a tick adds (its measurement noise, saturation residual, disturbance
 // and rounding, per axis) get the same symbol in every branch: the noise at a
 // tick is one value whichever branch is the true one, and a join must not count
@@ -128,13 +137,14 @@
 // Since 2026-12-22 ClosedLoopStepper runs it beside the box engine and meets each
 // box branch with this engine's branch of the same way point state at every tick
 // (couple_with_zonotope), so the zonotope mode is never wider than the boxes.
-// Where it still diverges is in the switched branches: the joins of the copies a
-// branch near its target makes at every tick (their rings differ by the targets'
-// step through saturation slopes that differ too, and each join adds the half
-// differences of every shared generator), then the copies' own switches, each
-// stage 2-4x wider than the one before (command.txt, midpoint airframe, point
-// latency, 1 mm: a 3 s tube's branches reach v spreads of 0.3, 0.6, 1.8, 2.8 m/s
-// where the box branches stay at 0.27 m/s).
+// What still grows, with a point airframe and no noise or disturbance at all, is
+// the set along the path: a flight ahead of another switches earlier and stays
+// ahead (the loop with intermediate targets is neutral along the path, while it
+// contracts towards one fixed target), and each switch's fresh s adds a term as
+// long as its window, which is as long as the set is wide along the path, so the
+// width grows geometrically from switch to switch (docs/identification.md,
+// "Pending switches"). The next step is s correlated with the set: the switch
+// time to first order in the symbols.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -174,19 +184,29 @@ class ZonotopeClosedLoop {
   PositionBox hull() const;
   std::size_t branches() const noexcept { return branches_.size(); }
   const TrackerState& tracker(std::size_t b) const { return branches_.at(b).tracker; }
-  /// ClosedLoopStepper::drop_finished_branches().
+  /// ClosedLoopStepper::drop_finished_branches(). A branch whose switch to the
+  /// goal is still pending holds flights that have not finished: kept.
   std::size_t drop_finished_branches() {
     if (all_finished()) return 0;
     const std::size_t before = branches_.size();
-    std::erase_if(branches_, [](const Branch& b) { return b.tracker.finished; });
+    std::erase_if(branches_, [](const Branch& b) { return b.tracker.finished && b.pure(); });
     return before - branches_.size();
   }
   bool all_finished() const noexcept {
     for (const Branch& b : branches_) {
-      if (!b.tracker.finished) return false;
+      if (!b.tracker.finished || !b.pure()) return false;
     }
     return true;
   }
+  /// True when every flight of branch b is in state tracker(b); false when the
+  /// branch also holds flights of earlier states (their switch is pending).
+  bool pure(std::size_t b) const { return branches_.at(b).pure(); }
+  /// The states below tracker(b) whose flights branch b may still hold.
+  const std::vector<TrackerState>& pending(std::size_t b) const { return branches_.at(b).lower; }
+  /// Branch b's flights have all left the state `left` (the box engine holds no
+  /// flight in it, and states only advance): when it is its oldest pending state,
+  /// that switch is no longer pending (.cpp). Returns true when it was removed.
+  bool close_pending(std::size_t b, const TrackerState& left);
   /// Branch b's ranges of position and velocity (outward).
   PositionBox position_range(std::size_t b) const;
   IntervalVector3 velocity_range(std::size_t b) const;
@@ -215,6 +235,15 @@ class ZonotopeClosedLoop {
     Zono z;
     TrackerState tracker;
     double possibly_below = 0.0, certainly_below = 0.0;
+    // The switches this branch's flights may not have made yet (.cpp,
+    // switch_and_merge: the switch time as the uncertain quantity): the tracker
+    // states below `tracker`, oldest first. Empty: every flight of the branch is
+    // in state `tracker`. Otherwise the branch holds every flight in a state of
+    // lower or `tracker`, and its command's target is tracker.target minus, for
+    // each step k (lower[k] -> the next state), (1 - s_k) times the step, s_k in
+    // [0, 1] a fresh symbol at every tick.
+    std::vector<TrackerState> lower;
+    bool pure() const noexcept { return lower.empty(); }
   };
   void set_tracker(Branch& b, const TrackerState& t) const;
   // A generator with a fresh unique symbol, or with `id` (kTickId: the symbols of a
