@@ -140,3 +140,8 @@ if(tw_have_ompl)  # bench_planning.cpp: the OMPL comparison (bench only, never t
   target_link_libraries(tubewatch_bench PRIVATE ${OMPL_LIBRARIES})
   target_compile_definitions(tubewatch_bench PRIVATE TUBEWATCH_HAVE_OMPL=1)
 endif()
+
+add_executable(tubewatch_probe_zonotope_route comparisons/probe_zonotope_route.cpp)
+target_link_libraries(tubewatch_probe_zonotope_route PRIVATE tubewatch)
+set_target_properties(tubewatch_probe_zonotope_route PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_compile_definitions(tubewatch_probe_zonotope_route PRIVATE TUBEWATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
