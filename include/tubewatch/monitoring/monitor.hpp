@@ -87,7 +87,8 @@ struct ClosedLoopSettings {
   /// with the same tracker state are always merged (hull). More is a ValidationError.
   std::size_t max_branches = 64;
   /// The drone model's experimental zonotope tube (zonotope_closed_loop.hpp)
-  /// instead of boxes. Sound; off by default (it diverges after uncertain switches).
+  /// instead of boxes. Sound; off by default (under way point switching it still
+  /// grows along the path: docs/identification.md, "Pending switches").
   bool zonotope = false;
 };
 
