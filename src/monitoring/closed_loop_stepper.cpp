@@ -833,14 +833,18 @@ void ClosedLoopStepper::couple_with_zonotope() {
     }
     return false;
   };
-  // (ii) and (iii), then (iv) on the zonotope branches that are left.
+  // A zonotope branch dropped, with its ranges.
+  auto drop_zonotope_branch = [&](std::size_t zb) {
+    zono_->erase_branch(zb);
+    zw_of.erase(zw_of.begin() + static_cast<std::ptrdiff_t>(zb));
+    zv_of.erase(zv_of.begin() + static_cast<std::ptrdiff_t>(zb));
+  };
+  // (ii) and (iii), then (v), then (iv) on the zonotope branches that are left.
   for (std::size_t zb = nz; zb-- > 0;) {
     bool any = box_in(zono_->tracker(zb));
     for (const TrackerState& p : zono_->pending(zb)) any = any || box_in(p);
     if (!any) {
-      zono_->erase_branch(zb);
-      zw_of.erase(zw_of.begin() + static_cast<std::ptrdiff_t>(zb));
-      zv_of.erase(zv_of.begin() + static_cast<std::ptrdiff_t>(zb));
+      drop_zonotope_branch(zb);
       continue;
     }
     while (!zono_->pending(zb).empty() && !box_in(zono_->pending(zb).front())) {
@@ -863,21 +867,17 @@ void ClosedLoopStepper::couple_with_zonotope() {
     if (zono_->pure(zb) || box_in(zono_->tracker(zb))) continue;
     bool redundant = true;
     for (const TrackerState& p : zono_->pending(zb)) redundant = redundant && (!box_in(p) || own_branch(p, zb));
-    if (!redundant) continue;
-    zono_->erase_branch(zb);
-    zw_of.erase(zw_of.begin() + static_cast<std::ptrdiff_t>(zb));
-    zv_of.erase(zv_of.begin() + static_cast<std::ptrdiff_t>(zb));
+    if (redundant) drop_zonotope_branch(zb);
   }
   for (std::size_t bb = 0; bb < branches_.size(); ++bb) {
     if (!keep_box[bb]) continue;
     Branch& br = branches_[bb];
-    std::size_t own = zono_->branches();
-    for (std::size_t zb = 0; zb < zono_->branches(); ++zb) {
-      if (zono_->tracker(zb) == br.tracker) own = zb;
-    }
+    // The zonotope branch in br's own state if there is one, else every branch
+    // that holds that state.
+    const bool has_own = own_branch(br.tracker, zono_->branches());
     IntervalVector3 v = br.prop.velocity();
     for (std::size_t zb = 0; zb < zono_->branches(); ++zb) {
-      if (own != zono_->branches() ? zb != own : !holds(zb, br.tracker)) continue;
+      if (has_own ? !(zono_->tracker(zb) == br.tracker) : !holds(zb, br.tracker)) continue;
       for (std::size_t i = 0; i < 3; ++i) {
         br.position[i] &= zw_of[zb][i];
         v[i] &= zv_of[zb][i];
