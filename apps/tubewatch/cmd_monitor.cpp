@@ -53,6 +53,7 @@ struct MonitorOptions {
   std::string integrator = "exact";
   std::string closed_loop_set = "box";
   std::size_t sampled_flights = 0;
+  double sampled_redraw = 0.0;
   std::size_t airframe_splits = 1;
   std::uint64_t seed = 1;
   std::vector<std::string> given;  ///< the options given on the command line (for --online's checks)
@@ -339,6 +340,9 @@ void run_monitor(const MonitorOptions& o) {
   if (o.sampled_flights > 0 && st.mode != MonitorMode::kClosedLoop) {
     throw SettingError("--sampled-flights: closed loop only (--mode closed-loop)");
   }
+  if (o.was_given("--sampled-redraw") && o.sampled_flights == 0) {
+    throw SettingError("--sampled-redraw: needs --sampled-flights N (N > 0)");
+  }
   if (o.sampled_flights > 0 && o.airframe_splits > 1) {
     // The flights are drawn from the whole model's start set; a united tube holds
     // each sub-model's flights from its own (monitoring/airframe_split.hpp), so
@@ -355,7 +359,7 @@ void run_monitor(const MonitorOptions& o) {
   std::vector<TubeTightness> sampled;
   if (o.sampled_flights > 0) {
     for (const HorizonResult& h : r.horizons) {
-      sampled.push_back(measure_tightness(log, model, st, h.tubes, {o.sampled_flights, o.seed}));
+      sampled.push_back(measure_tightness(log, model, st, h.tubes, {o.sampled_flights, o.seed, o.sampled_redraw}));
     }
   }
   std::size_t escapes = 0;
@@ -398,6 +402,7 @@ void run_monitor(const MonitorOptions& o) {
         nlohmann::json sj;
         sj["flights_per_tube"] = o.sampled_flights;
         sj["seed"] = o.seed;
+        sj["redraw_s"] = o.sampled_redraw;
         sj["tubes"] = t.tubes;
         sj["comparisons"] = t.comparisons;
         sj["mean_width_m"] = json_number(t.comparisons ? t.sampled_mean_width_m : NAN);
@@ -430,7 +435,10 @@ void run_monitor(const MonitorOptions& o) {
   for (std::size_t i = 0; i < sampled.size(); ++i) {
     const TubeTightness& t = sampled[i];
     std::cout << std::setprecision(4) << "sampled flights, " << r.horizons[i].horizon_s << " s: " << o.sampled_flights
-              << " per tube (seed " << o.seed << "), " << t.tubes << " tubes, " << t.comparisons
+              << " per tube (seed " << o.seed
+              << (o.sampled_redraw > 0.0 ? ", latency and disturbance redrawn every " : "");
+    if (o.sampled_redraw > 0.0) std::cout << o.sampled_redraw << " s";
+    std::cout << "), " << t.tubes << " tubes, " << t.comparisons
               << " samples: mean width " << t.sampled_mean_width_m << " m sampled, " << t.tube_mean_width_m
               << " m tube (x" << (t.sampled_mean_width_m > 0 ? t.tube_mean_width_m / t.sampled_mean_width_m : NAN)
               << "); outside the tube: " << t.escapes << '\n';
@@ -501,6 +509,11 @@ const Registration register_monitor{{40, "monitor", "Monitor a flight log with g
                                          "Closed loop, drone model: fly N of the model's own flights from each "
                                          "tube's start set and report their width beside the tube's "
                                          "(monitoring/sampled_tube.hpp); 0: off")
+                              ->capture_default_str();
+                          sub.add_option("--sampled-redraw", o->sampled_redraw,
+                                         "With --sampled-flights: draw each flight's latency and disturbance again "
+                                         "every S seconds (the model lets both change); 0: constant over the tube")
+                              ->check(CLI::Range(0.0, 60.0))
                               ->capture_default_str();
                           sub.add_option("--seed", o->seed, "Seed of the sampled flights")->capture_default_str();
                           sub.add_option("--airframe-splits", o->airframe_splits,

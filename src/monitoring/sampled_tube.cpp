@@ -32,17 +32,32 @@ struct Sent {
   Vec3 u;
 };
 
-// One flight's fixed choices and state.
+// One flight's choices and state. The latency and the disturbance are drawn per
+// segment: one segment for the whole tube (redraw_s = 0), else a new draw every
+// redraw_s seconds from the tube's start (segment j covers [t0 + j redraw_s,
+// t0 + (j + 1) redraw_s)); k, tau and psi are the airframe's, one per flight.
 struct Flight {
-  std::array<double, 3> k{}, tau{}, d{};
-  double latency = 0.0, c = 1.0, s = 0.0;
+  std::array<double, 3> k{}, tau{};
+  double c = 1.0, s = 0.0;
+  double t0 = 0.0, redraw_s = 0.0;
+  std::vector<double> latency;
+  std::vector<std::array<double, 3>> d;
   std::array<double, 3> w{}, v{};
+
+  std::size_t segment(double t) const {
+    if (!(redraw_s > 0.0) || latency.size() == 1) return 0;
+    const double j = std::floor((t - t0) / redraw_s);
+    if (!(j > 0.0)) return 0;
+    return std::min(latency.size() - 1, static_cast<std::size_t>(j));
+  }
 };
 
-// The command acting at time t: the last one sent at or before t - L (the first
-// one before it), turned by R(psi).
+// The command acting at time t: the last one sent at or before t - L(t) (the first
+// one before it), turned by R(psi). With L(t) changing, t - L(t) may move back: the
+// acting command is then an earlier one again, which the model allows (any command
+// in force at some time of t - [L]).
 std::array<double, 3> acting_at(const std::vector<Sent>& sent, const Flight& f, double t) {
-  const double q = t - f.latency;
+  const double q = t - f.latency[f.segment(t)];
   Vec3 a = sent.front().u;
   for (std::size_t j = sent.size(); j-- > 0;) {
     if (sent[j].t <= q) {
@@ -54,21 +69,30 @@ std::array<double, 3> acting_at(const std::vector<Sent>& sent, const Flight& f, 
 }
 
 // Advances the flight from t0 to t1 (> t0) under the sent commands: closed form
-// between the times a command takes effect (sent t + L).
+// between the times the forcing may change (a command taking effect, sent t + L
+// for each latency drawn, and a segment's start). Extra cuts only split a piece
+// whose forcing is constant.
 void fly(Flight& f, const std::vector<Sent>& sent, double t0, double t1) {
   std::vector<double> cuts{t0};
-  for (const Sent& c : sent) {
-    const double b = c.t + f.latency;
-    if (b > t0 && b < t1) cuts.push_back(b);
+  const std::size_t seg0 = f.segment(t0), seg1 = f.segment(t1);
+  for (std::size_t j = seg0; j <= seg1; ++j) {
+    const double b = f.t0 + static_cast<double>(j) * f.redraw_s;
+    if (j > 0 && b > t0 && b < t1) cuts.push_back(b);
+    for (const Sent& c : sent) {
+      const double e = c.t + f.latency[j];
+      if (e > t0 && e < t1) cuts.push_back(e);
+    }
   }
   cuts.push_back(t1);
   std::sort(cuts.begin(), cuts.end());
   for (std::size_t p = 0; p + 1 < cuts.size(); ++p) {
     const double h = cuts[p + 1] - cuts[p];
     if (!(h > 0.0)) continue;
-    const auto a = acting_at(sent, f, 0.5 * (cuts[p] + cuts[p + 1]));
+    const double mid = 0.5 * (cuts[p] + cuts[p + 1]);
+    const auto a = acting_at(sent, f, mid);
+    const std::array<double, 3>& d = f.d[f.segment(mid)];
     for (std::size_t i = 0; i < 3; ++i) {
-      const double vs = f.k[i] * a[i] + f.tau[i] * f.d[i];
+      const double vs = f.k[i] * a[i] + f.tau[i] * d[i];
       const double one_minus_e = -std::expm1(-h / f.tau[i]);
       const double dv = f.v[i] - vs;
       f.w[i] += vs * h + dv * f.tau[i] * one_minus_e;
@@ -92,8 +116,11 @@ LogContext log_context(const FlightLog& log, const UncertainModel& model, const 
 
 SampledTube sample_tube(const FlightLog& log, const UncertainModel& model, const MonitorSettings& settings,
                         const LogContext& ctx, std::size_t s, std::size_t end_sample, std::size_t flights,
-                        std::uint64_t seed) {
+                        std::uint64_t seed, double redraw_s) {
   if (flights == 0) throw SettingError("sampled tubes: flights must be at least 1");
+  if (!(redraw_s >= 0.0) || !std::isfinite(redraw_s)) {
+    throw SettingError("sampled tubes: the redraw period must be finite and >= 0 s");
+  }
   if (!(s < end_sample && end_sample < log.samples.size())) throw SettingError("sampled tubes: bad tube range");
   const LagVelocityModel& l = model.lag();
   const ClosedLoopRoute& route = ctx.route;
@@ -104,6 +131,8 @@ SampledTube sample_tube(const FlightLog& log, const UncertainModel& model, const
   const TrackerState tracker0 = closed_loop_tracker_at(route, log, s);
   const double period = settings.closed_loop.control_rate_hz > 0.0 ? 1.0 / settings.closed_loop.control_rate_hz : 0.0;
   const double t_start = log.samples[s].t, t_end = log.samples[end_sample].t;
+  const std::size_t segments =
+      redraw_s > 0.0 ? static_cast<std::size_t>(std::ceil((t_end - t_start) / redraw_s)) + 1 : 1;
 
   // The log's commands up to the tube's start, from the last one sent at or before
   // t_s - L_hi (less 1 ms for rounding): for every t >= t_s and L <= L_hi the
@@ -130,15 +159,25 @@ SampledTube sample_tube(const FlightLog& log, const UncertainModel& model, const
   std::vector<Sent> sent;
   for (std::size_t n = 0; n < flights; ++n) {
     Flight f;
+    f.t0 = t_start;
+    f.redraw_s = redraw_s;
+    f.latency.assign(segments, 0.0);
+    f.d.assign(segments, std::array<double, 3>{});
     for (std::size_t i = 0; i < 3; ++i) {
       f.k[i] = draw(l.k[i], rng);
       f.tau[i] = draw(l.tau[i], rng);
-      f.d[i] = draw(l.beta_v[i], rng);
+      f.d[0][i] = draw(l.beta_v[i], rng);
     }
-    f.latency = draw(l.latency, rng);
+    f.latency[0] = draw(l.latency, rng);
     const double psi = draw(l.heading, rng);
     f.c = std::cos(psi);
     f.s = std::sin(psi);
+    // The later segments' draws come after the first's, so redraw_s = 0 draws
+    // exactly what the constant flights always drew.
+    for (std::size_t j = 1; j < segments; ++j) {
+      for (std::size_t i = 0; i < 3; ++i) f.d[j][i] = draw(l.beta_v[i], rng);
+      f.latency[j] = draw(l.latency, rng);
+    }
     const Vec3 p = log.samples[s].position;
     for (std::size_t i = 0; i < 3; ++i) {
       f.w[i] = draw(Interval(p[static_cast<int>(i)]).inflate(r), rng);
@@ -191,8 +230,9 @@ SampledTube sample_tube(const FlightLog& log, const UncertainModel& model, const
 }  // namespace
 
 SampledTube sample_closed_loop_tube(const FlightLog& log, const UncertainModel& model, const MonitorSettings& settings,
-                                    std::size_t s, std::size_t end_sample, std::size_t flights, std::uint64_t seed) {
-  return sample_tube(log, model, settings, log_context(log, model, settings), s, end_sample, flights, seed);
+                                    std::size_t s, std::size_t end_sample, std::size_t flights, std::uint64_t seed,
+                                    double redraw_s) {
+  return sample_tube(log, model, settings, log_context(log, model, settings), s, end_sample, flights, seed, redraw_s);
 }
 
 TubeTightness measure_tightness(const FlightLog& log, const UncertainModel& model, const MonitorSettings& settings,
@@ -203,7 +243,8 @@ TubeTightness measure_tightness(const FlightLog& log, const UncertainModel& mode
   for (const MonitoredTube& tube : tubes) {
     if (tube.model_contradicted || tube.comparisons.empty()) continue;
     const SampledTube st =
-        sample_tube(log, model, settings, ctx, tube.start_sample, tube.end_sample, sampling.flights, sampling.seed);
+        sample_tube(log, model, settings, ctx, tube.start_sample, tube.end_sample, sampling.flights, sampling.seed,
+                    sampling.redraw_s);
     ++out.tubes;
     std::size_t step = 0;
     for (const Comparison& c : tube.comparisons) {

@@ -149,6 +149,16 @@ TEST(CliMonitor, ErrorsExitNonZeroAndNameTheProblem) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--sampled-flights"), std::string::npos) << r.err;
   EXPECT_TRUE(r.out.empty()) << r.out;
+  // --sampled-redraw: a period of the sampled flights, so only with them, never negative.
+  r = run_cli("monitor --log '" + log.string() + "' --model sim-drone --mode closed-loop --sampled-redraw 0.1");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--sampled-redraw"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  r = run_cli("monitor --log '" + log.string() +
+              "' --model sim-drone --mode closed-loop --sampled-flights 2 --sampled-redraw -1");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("--sampled-redraw"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
 }
 
 }  // namespace

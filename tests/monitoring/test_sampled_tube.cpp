@@ -1,10 +1,12 @@
 // Sampled closed-loop flights (monitoring/sampled_tube.hpp) on the authors' real
 // flights, with the model identified on command.txt: every sampled position lies in
-// the closed-loop tube (an oracle on real start sets), the sampled hull is narrower
-// than the tube, a model the tube was not computed with escapes it, and the figures
-// are a function of the seed.
+// the closed-loop tube (an oracle on real start sets), also when the latency and the
+// disturbance change during the tube, the sampled hull is narrower than the tube, a
+// model the tube was not computed with escapes it, and the figures are a function of
+// the seed.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <string>
 
@@ -56,6 +58,50 @@ TEST(SampledTube, FlightsOfTheModelStayInsideTheTubesOfAHeldOutFlight) {
   }
 }
 
+// The model lets the latency and the disturbance change at any time (the acting
+// command is any command in force at some time of t - [L]; d is per sample), so
+// flights that draw both again every 50 ms (5 control periods: a latency that
+// jumps back brings an earlier command back into force) must stay inside the
+// tubes of both closed-loop engines, on the held-out flight.
+TEST(SampledTube, FlightsWhoseLatencyAndDisturbanceChangeStayInsideTheTubes) {
+  TW_REQUIRE_SHARED(path, "data/tello-u2is/data1.txt");
+  const FlightLog log = flight(path);
+  const UncertainModel m = drone();
+  for (const bool zonotope : {false, true}) {
+    MonitorSettings st = closed_loop();
+    st.closed_loop.zonotope = zonotope;
+    for (const double h : {1.0, 3.0}) {
+      const HorizonResult r = monitor_horizon(log, paper_scene(), m, st, h);
+      SampledTubeSettings sampling{12, 5};
+      sampling.redraw_s = 0.05;
+      const TubeTightness t = measure_tightness(log, m, st, r.tubes, sampling);
+      EXPECT_GT(t.checked, 3000u) << h << " s, zonotope " << zonotope;
+      EXPECT_EQ(t.escapes, 0u) << h << " s, zonotope " << zonotope;
+      EXPECT_GT(t.sampled_mean_width_m, 0.02) << h;
+    }
+  }
+}
+
+// The same flights against tubes computed with a latency pinned to [0.28, 0.30] s
+// (the shipped [0.24, 0.34] s narrowed): a latency that moves over the model's
+// whole interval leaves them, in both engines. The check above can fail.
+TEST(SampledTube, ALatencyThatMovesWiderThanTheTubesAllowEscapes) {
+  TW_REQUIRE_SHARED(path, "data/tello-u2is/command.txt");
+  const FlightLog log = flight(path);
+  const UncertainModel m = drone();
+  UncertainModel pinned = m;
+  std::get<LagVelocityModel>(pinned.dynamics).latency = Interval(0.28, 0.30);
+  for (const bool zonotope : {false, true}) {
+    MonitorSettings st = closed_loop();
+    st.closed_loop.zonotope = zonotope;
+    const HorizonResult r = monitor_horizon(log, paper_scene(), pinned, st, 1.0);
+    SampledTubeSettings sampling{12, 5};
+    sampling.redraw_s = 0.05;
+    const TubeTightness t = measure_tightness(log, m, st, r.tubes, sampling);
+    EXPECT_GT(t.escapes, 0u) << "zonotope " << zonotope;
+  }
+}
+
 // A drone 40 % faster than the model says leaves the model's tubes: the check can fail.
 TEST(SampledTube, AFasterDroneThanTheModelEscapesTheTubes) {
   TW_REQUIRE_SHARED(path, "data/tello-u2is/command.txt");
@@ -87,6 +133,19 @@ TEST(SampledTube, TheSameSeedGivesTheSameFigures) {
     }
   }
   EXPECT_TRUE(differs);
+  // With the latency and the disturbance redrawn: the same seed and period give
+  // the same hulls, and they differ from the constant flights'.
+  const SampledTube d = sample_closed_loop_tube(log, m, st, 500, 600, 8, 11, 0.05);
+  const SampledTube e = sample_closed_loop_tube(log, m, st, 500, 600, 8, 11, 0.05);
+  bool varies = false;
+  for (std::size_t i = 0; i < d.hull.size(); ++i) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      EXPECT_EQ(d.hull[i][k].lb(), e.hull[i][k].lb());
+      EXPECT_EQ(d.hull[i][k].ub(), e.hull[i][k].ub());
+      varies = varies || d.hull[i][k].ub() != a.hull[i][k].ub();
+    }
+  }
+  EXPECT_TRUE(varies);
 }
 
 TEST(SampledTube, RefusesWhatItCannotSample) {
@@ -96,6 +155,8 @@ TEST(SampledTube, RefusesWhatItCannotSample) {
   EXPECT_THROW(sample_closed_loop_tube(log, model_by_name("paper"), st, 500, 600, 8, 1), SettingError);
   EXPECT_THROW(sample_closed_loop_tube(log, drone(), st, 500, 600, 0, 1), SettingError);
   EXPECT_THROW(sample_closed_loop_tube(log, drone(), st, 600, 500, 8, 1), SettingError);
+  EXPECT_THROW(sample_closed_loop_tube(log, drone(), st, 500, 600, 8, 1, -0.1), SettingError);
+  EXPECT_THROW(sample_closed_loop_tube(log, drone(), st, 500, 600, 8, 1, std::nan("")), SettingError);
   st.closed_loop.ki = 0.1;
   EXPECT_THROW(sample_closed_loop_tube(log, drone(), st, 500, 600, 8, 1), SettingError);
 }

@@ -27,10 +27,16 @@
 // (escapes below), a check on real logs with the model a user monitors with.
 //
 // One flight (only the lag model, the drone's; ki = 0, the monitor's default):
-//  - per axis k, tau and a constant disturbance d in beta_v; the latency L and the
+//  - per axis k, tau and a disturbance d in beta_v; the latency L and the
 //    heading psi: each at its lower bound, at its upper bound or uniform inside,
 //    with probability 1/3 each (the extremes are where the hull's faces come from).
-//    A constant disturbance is one of the per-sample disturbances the model allows.
+//    k, tau and psi are one per flight (the airframe's constants). L and d are
+//    constant over the tube by default; with redraw_s > 0 they are drawn again
+//    every redraw_s seconds from the tube's start, by the same rule: the model
+//    lets both change at any time (d is per sample; the acting command is any
+//    command in force at some time of t - [L], so a latency that changes, even
+//    one that brings an earlier command back, is one of its flights). A constant
+//    disturbance is one of the per-sample disturbances the model allows.
 //  - the start position in the measured position +- sensor box, the start
 //    velocity in the contractor's box (the tube's start set), the same draw rule;
 //  - commands: the log's, up to the one sent at the tube's start (the stepper uses
@@ -39,9 +45,9 @@
 //    switch test on the same measurement (waypoint_tracker.hpp), none at the first
 //    tick (the logged loop already switched). After the goal, a command drawn at
 //    +-saturation per axis (the stepper allows any saturated command: landing).
-//  - the command acting at time t is the last one sent at or before t - L, turned
-//    by R(psi); before the log's first command, that first command (any command
-//    within u_max is allowed there).
+//  - the command acting at time t is the last one sent at or before t - L(t),
+//    turned by R(psi); before the log's first command, that first command (any
+//    command within u_max is allowed there).
 //  - v' = (k a - v) / tau + d, w' = v is solved in closed form between events (a
 //    tick, a command taking effect): v* = k a + tau d, v(h) = v* + (v0 - v*) e,
 //    w(h) = w0 + v* h + (v0 - v*) tau (1 - e), e = exp(-h / tau).
@@ -58,6 +64,10 @@ namespace tubewatch {
 struct SampledTubeSettings {
   std::size_t flights = 64;   ///< sampled flights per tube (>= 1)
   std::uint64_t seed = 1;     ///< the draws' seed: the same seed gives the same figures
+  /// 0: each flight's latency and disturbance constant over the tube; > 0: drawn
+  /// again every redraw_s seconds (a latency and a disturbance that change, as the
+  /// model allows). The same seed and redraw_s give the same figures.
+  double redraw_s = 0.0;
 };
 
 /// The sampled flights of one tube: for each sample compared by the tube (in the
@@ -82,9 +92,11 @@ struct TubeTightness {
 
 /// The sampled flights of the tube from sample s to `end_sample` (closed loop, as
 /// closed_loop_tubes would compute it with `settings`). Throws SettingError for a
-/// model other than the lag model, or ki != 0. Deterministic given `seed`.
+/// model other than the lag model, ki != 0, or a negative or non-finite redraw_s
+/// (SampledTubeSettings::redraw_s). Deterministic given `seed` and `redraw_s`.
 SampledTube sample_closed_loop_tube(const FlightLog& log, const UncertainModel& model, const MonitorSettings& settings,
-                                    std::size_t s, std::size_t end_sample, std::size_t flights, std::uint64_t seed);
+                                    std::size_t s, std::size_t end_sample, std::size_t flights, std::uint64_t seed,
+                                    double redraw_s = 0.0);
 
 /// Samples every tube of `tubes` (closed_loop_tubes of the same log, model and
 /// settings; with their steps kept, the positions are also checked against the
