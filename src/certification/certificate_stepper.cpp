@@ -67,8 +67,10 @@ CertificateStepper::CertificateStepper(const Scene& scene, const UncertainModel&
       route_(checked_route(model, pi, std::move(path), settings)),
       obstacles_(std::make_shared<const ObstacleSets>(scene, scene.inflation)),
       // The zonotope's acting command keeps its correlation unless the hull is
-      // twice as narrow (zonotope_closed_loop.cpp): measured in docs/certification.md.
-      stepper_(model, *route_, sensor_box(model, settings), settings.max_branches, settings.zonotope, 2.0),
+      // twice as narrow (zonotope_closed_loop.hpp, kDefaultHullFactor; measured in
+      // docs/certification.md), as in the monitor.
+      stepper_(model, *route_, sensor_box(model, settings), settings.max_branches, settings.zonotope,
+               ZonotopeClosedLoop::kDefaultHullFactor),
       dt_(Interval(1.0) / Interval(pi.rate_hz)), t_(settings.start_time_s) {
   const std::vector<Vec3>& p = route_->path;
   const double r = sensor_box(model, settings);

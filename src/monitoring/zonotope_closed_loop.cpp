@@ -879,8 +879,8 @@ PositionBox ZonotopeClosedLoop::tick(Branch& b, const Interval& dt, const std::v
   // more than the set's width), the kernel's command is taken as mid(A) +- rad(A),
   // uncorrelated but tighter. Either is an enclosure; hull_factor_ (>= 1) asks
   // for the hull to be that many times narrower before the correlation is given
-  // up, since the correlation is what lets the next ticks contract (the monitor:
-  // 1; a certificate: 2, docs/certification.md).
+  // up, since the correlation is what lets the next ticks contract (2 for the
+  // monitor and the certificates: kDefaultHullFactor in the header says why).
   for (std::size_t i = 0; i < 3; ++i) {
     double ac = 0.0, ar = 0.0;
     centre_radius(A[i], &ac, &ar);

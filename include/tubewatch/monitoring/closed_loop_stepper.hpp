@@ -113,9 +113,11 @@ class ClosedLoopStepper {
   /// heading) with ki = 0, the tube is a zonotope (zonotope_closed_loop.hpp:
   /// experimental, off by default: sound, tighter while the way point is certain,
   /// but it diverges once switching is uncertain).
-  /// zonotope_hull_factor: ZonotopeClosedLoop's hull_factor (>= 1).
+  /// zonotope_hull_factor: ZonotopeClosedLoop's hull_factor (>= 1; its default,
+  /// ZonotopeClosedLoop::kDefaultHullFactor, says why).
   ClosedLoopStepper(const UncertainModel& model, const ClosedLoopRoute& route, double sensor_box_m,
-                    std::size_t max_branches, bool zonotope = false, double zonotope_hull_factor = 1.0);
+                    std::size_t max_branches, bool zonotope = false,
+                    double zonotope_hull_factor = ZonotopeClosedLoop::kDefaultHullFactor);
   ClosedLoopStepper(const ClosedLoopStepper& o);
   ClosedLoopStepper& operator=(const ClosedLoopStepper& o);
   ClosedLoopStepper(ClosedLoopStepper&&) noexcept = default;

@@ -167,9 +167,20 @@ class ZonotopeClosedLoop {
   /// finite settings.
   static bool applies(const UncertainModel& model, const ClosedLoopRoute& route) noexcept;
 
+  /// The acting command's uncorrelated hull replaces its decomposition only when
+  /// it is this many times narrower (tick, .cpp). 2, for the monitor and the
+  /// certificates alike: with 1 (the monitor's until 2026-12-25) the correlation was
+  /// given up at every tick where the hull was barely narrower, and the next ticks
+  /// could not contract. Measured on the training flight (command.txt, the
+  /// shipped drone model, --sensor-box 0.005, zonotope mode), mean width at
+  /// 1 / 3 / 12 s: 0.152 / 0.908 / 9.00 m with 1, 0.150 / 0.817 / 8.56 m with 2
+  /// (4 and never: the same as 2); docs/identification.md has the held-out figures.
+  static constexpr double kDefaultHullFactor = 2.0;
+
   /// `model` and `route` must outlive the engine.
   ZonotopeClosedLoop(const UncertainModel& model, const ClosedLoopRoute& route, double sensor_box_m,
-                     std::size_t max_branches, std::size_t max_generators = 600, double hull_factor = 1.0);
+                     std::size_t max_branches, std::size_t max_generators = 600,
+                     double hull_factor = kDefaultHullFactor);
 
   /// Starts a tube at t0 from the position box w0 and velocity box v0, with the
   /// commands sent before (time order; one sent exactly at t0 is that tick's).
