@@ -115,6 +115,22 @@ TEST(SampledTube, AFasterDroneThanTheModelEscapesTheTubes) {
   EXPECT_GT(t.escapes, 0u);
 }
 
+// Every hull of `x` equals `y`'s (bit for bit); returns whether some bound of `x`
+// differs from `other`'s.
+bool expect_same_and_differs(const SampledTube& x, const SampledTube& y, const SampledTube& other) {
+  EXPECT_EQ(x.hull.size(), y.hull.size());
+  EXPECT_EQ(x.hull.size(), other.hull.size());
+  bool differs = false;
+  for (std::size_t i = 0; i < x.hull.size() && i < y.hull.size() && i < other.hull.size(); ++i) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      EXPECT_EQ(x.hull[i][k].lb(), y.hull[i][k].lb());
+      EXPECT_EQ(x.hull[i][k].ub(), y.hull[i][k].ub());
+      differs = differs || x.hull[i][k].lb() != other.hull[i][k].lb() || x.hull[i][k].ub() != other.hull[i][k].ub();
+    }
+  }
+  return differs;
+}
+
 TEST(SampledTube, TheSameSeedGivesTheSameFigures) {
   TW_REQUIRE_SHARED(path, "data/tello-u2is/command.txt");
   const FlightLog log = flight(path);
@@ -124,28 +140,12 @@ TEST(SampledTube, TheSameSeedGivesTheSameFigures) {
   const SampledTube b = sample_closed_loop_tube(log, m, st, 500, 600, 8, 11);
   const SampledTube c = sample_closed_loop_tube(log, m, st, 500, 600, 8, 12);
   ASSERT_EQ(a.hull.size(), 100u);
-  bool differs = false;
-  for (std::size_t i = 0; i < a.hull.size(); ++i) {
-    for (std::size_t k = 0; k < 3; ++k) {
-      EXPECT_EQ(a.hull[i][k].lb(), b.hull[i][k].lb());
-      EXPECT_EQ(a.hull[i][k].ub(), b.hull[i][k].ub());
-      differs = differs || a.hull[i][k].lb() != c.hull[i][k].lb();
-    }
-  }
-  EXPECT_TRUE(differs);
+  EXPECT_TRUE(expect_same_and_differs(a, b, c));
   // With the latency and the disturbance redrawn: the same seed and period give
   // the same hulls, and they differ from the constant flights'.
   const SampledTube d = sample_closed_loop_tube(log, m, st, 500, 600, 8, 11, 0.05);
   const SampledTube e = sample_closed_loop_tube(log, m, st, 500, 600, 8, 11, 0.05);
-  bool varies = false;
-  for (std::size_t i = 0; i < d.hull.size(); ++i) {
-    for (std::size_t k = 0; k < 3; ++k) {
-      EXPECT_EQ(d.hull[i][k].lb(), e.hull[i][k].lb());
-      EXPECT_EQ(d.hull[i][k].ub(), e.hull[i][k].ub());
-      varies = varies || d.hull[i][k].ub() != a.hull[i][k].ub();
-    }
-  }
-  EXPECT_TRUE(varies);
+  EXPECT_TRUE(expect_same_and_differs(d, e, a));
 }
 
 TEST(SampledTube, RefusesWhatItCannotSample) {
