@@ -435,9 +435,8 @@ void run_monitor(const MonitorOptions& o) {
   for (std::size_t i = 0; i < sampled.size(); ++i) {
     const TubeTightness& t = sampled[i];
     std::cout << std::setprecision(4) << "sampled flights, " << r.horizons[i].horizon_s << " s: " << o.sampled_flights
-              << " per tube (seed " << o.seed
-              << (o.sampled_redraw > 0.0 ? ", latency and disturbance redrawn every " : "");
-    if (o.sampled_redraw > 0.0) std::cout << o.sampled_redraw << " s";
+              << " per tube (seed " << o.seed;
+    if (o.sampled_redraw > 0.0) std::cout << ", latency and disturbance redrawn every " << o.sampled_redraw << " s";
     std::cout << "), " << t.tubes << " tubes, " << t.comparisons
               << " samples: mean width " << t.sampled_mean_width_m << " m sampled, " << t.tube_mean_width_m
               << " m tube (x" << (t.sampled_mean_width_m > 0 ? t.tube_mean_width_m / t.sampled_mean_width_m : NAN)

@@ -115,8 +115,10 @@ LogContext log_context(const FlightLog& log, const UncertainModel& model, const 
 }
 
 SampledTube sample_tube(const FlightLog& log, const UncertainModel& model, const MonitorSettings& settings,
-                        const LogContext& ctx, std::size_t s, std::size_t end_sample, std::size_t flights,
-                        std::uint64_t seed, double redraw_s) {
+                        const LogContext& ctx, std::size_t s, std::size_t end_sample,
+                        const SampledTubeSettings& sampling) {
+  const std::size_t flights = sampling.flights;
+  const double redraw_s = sampling.redraw_s;
   if (flights == 0) throw SettingError("sampled tubes: flights must be at least 1");
   if (!(redraw_s >= 0.0) || !std::isfinite(redraw_s)) {
     throw SettingError("sampled tubes: the redraw period must be finite and >= 0 s");
@@ -153,7 +155,7 @@ SampledTube sample_tube(const FlightLog& log, const UncertainModel& model, const
   for (std::size_t j = s + 1; j <= end_sample; ++j) out.samples.push_back(j);
   out.hull.assign(out.samples.size(), PositionBox{Interval::empty(), Interval::empty(), Interval::empty()});
 
-  std::mt19937_64 rng(seed ^ (0x9e3779b97f4a7c15ULL * (s + 1)));
+  std::mt19937_64 rng(sampling.seed ^ (0x9e3779b97f4a7c15ULL * (s + 1)));
   std::uniform_real_distribution<double> noise(-r, r);
   std::uniform_int_distribution<int> coin(0, 1);
   std::vector<Sent> sent;
@@ -232,7 +234,7 @@ SampledTube sample_tube(const FlightLog& log, const UncertainModel& model, const
 SampledTube sample_closed_loop_tube(const FlightLog& log, const UncertainModel& model, const MonitorSettings& settings,
                                     std::size_t s, std::size_t end_sample, std::size_t flights, std::uint64_t seed,
                                     double redraw_s) {
-  return sample_tube(log, model, settings, log_context(log, model, settings), s, end_sample, flights, seed, redraw_s);
+  return sample_tube(log, model, settings, log_context(log, model, settings), s, end_sample, {flights, seed, redraw_s});
 }
 
 TubeTightness measure_tightness(const FlightLog& log, const UncertainModel& model, const MonitorSettings& settings,
@@ -243,8 +245,7 @@ TubeTightness measure_tightness(const FlightLog& log, const UncertainModel& mode
   for (const MonitoredTube& tube : tubes) {
     if (tube.model_contradicted || tube.comparisons.empty()) continue;
     const SampledTube st =
-        sample_tube(log, model, settings, ctx, tube.start_sample, tube.end_sample, sampling.flights, sampling.seed,
-                    sampling.redraw_s);
+        sample_tube(log, model, settings, ctx, tube.start_sample, tube.end_sample, sampling);
     ++out.tubes;
     std::size_t step = 0;
     for (const Comparison& c : tube.comparisons) {
